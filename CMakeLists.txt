@@ -1,0 +1,25 @@
+cmake_minimum_required(VERSION 3.13.4)
+
+find_package(deal.II 9.4 REQUIRED
+  HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+deal_ii_initialize_cached_variables()
+
+project(flotsam CXX)
+
+file(GLOB_RECURSE FLOTSAM_LIBRARY_SOURCES
+  ${CMAKE_SOURCE_DIR}/source/core/*.cc
+  ${CMAKE_SOURCE_DIR}/source/dem/*.cc
+  ${CMAKE_SOURCE_DIR}/source/io/*.cc
+  ${CMAKE_SOURCE_DIR}/source/simulation/*.cc
+  ${CMAKE_SOURCE_DIR}/source/app/application.cc)
+
+add_library(flotsam-core SHARED ${FLOTSAM_LIBRARY_SOURCES})
+target_include_directories(flotsam-core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+deal_ii_setup_target(flotsam-core)
+
+add_executable(flotsam ${CMAKE_SOURCE_DIR}/source/app/main.cc)
+target_link_libraries(flotsam flotsam-core)
+deal_ii_setup_target(flotsam)
+
+enable_testing()
+add_subdirectory(tests)

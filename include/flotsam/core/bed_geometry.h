@@ -1,0 +1,54 @@
+#ifndef flotsam_core_bed_geometry_h
+#define flotsam_core_bed_geometry_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/types.h>
+
+#include <array>
+#include <string>
+
+namespace dealii::parallel::distributed
+{
+  template <int dim, int spacedim>
+  class Triangulation;
+}
+
+namespace flotsam
+{
+  namespace boundary_id
+  {
+    constexpr dealii::types::boundary_id wall   = 0;
+    constexpr dealii::types::boundary_id inlet  = 1; // bottom: gas inlet
+    constexpr dealii::types::boundary_id outlet = 2; // top: pressure outlet
+  } // namespace boundary_id
+
+  // The bed: a rectangle [0,width]x[0,height] (2D) or a box
+  // [0,width]x[0,depth]x[0,height] (3D, gravity along z), its mesh, and
+  // the static bed surface of the medium.
+  struct BedGeometry
+  {
+    double                      width;
+    double                      height;
+    double                      depth;
+    std::array<unsigned int, 3> cells;
+    std::string                 mesh_file;
+    double                      static_bed_height;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm, unsigned int dim);
+
+    // Extent along coordinate direction d (x, then y/z).
+    template <int dim>
+    double
+    extent(const unsigned int d) const;
+
+    template <int dim>
+    void
+    create_mesh(
+      dealii::parallel::distributed::Triangulation<dim, dim> &tria) const;
+  };
+} // namespace flotsam
+
+#endif

@@ -1,0 +1,46 @@
+#ifndef flotsam_core_simulation_control_h
+#define flotsam_core_simulation_control_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/tensor.h>
+
+#include <string>
+
+namespace flotsam
+{
+  // Entries of "simulation" and "time stepping": what to run, for how long,
+  // where to write, and the bounds on the time steps.
+  struct SimulationControl
+  {
+    unsigned int dimension;
+    double       end_time;
+    std::string  output_directory;
+    bool         overwrite_output;
+    double       output_interval;
+    double       diagnostics_interval;
+    double       progress_interval_wall;
+    double       gravity_magnitude;
+
+    double       initial_time_step;
+    double       minimum_time_step;
+    double       maximum_time_step;
+    double       cfl;
+    double       dem_steps_per_collision;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+
+    template <int dim>
+    dealii::Tensor<1, dim>
+    gravity() const
+    {
+      dealii::Tensor<1, dim> g;
+      g[dim - 1] = -gravity_magnitude;
+      return g;
+    }
+  };
+} // namespace flotsam
+
+#endif

@@ -1,0 +1,279 @@
+#ifndef flotsam_dem_dem_solver_h
+#define flotsam_dem_dem_solver_h
+
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <flotsam/dem/dem_parameters.h>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace dealii
+{
+  template <int dim, int spacedim>
+  class Mapping;
+  namespace parallel::distributed
+  {
+    template <int dim, int spacedim>
+    class Triangulation;
+  }
+  namespace Particles
+  {
+    template <int dim, int spacedim>
+    class ParticleHandler;
+  }
+} // namespace dealii
+
+namespace flotsam
+{
+  struct BedGeometry;
+}
+
+namespace flotsam::dem
+{
+  using dealii::Point;
+  using dealii::Tensor;
+
+  // Angular velocities and torques: the z component in 2D, a vector in 3D.
+  template <int dim>
+  using RotationVector = Tensor<1, dim == 2 ? 1 : 3>;
+
+  // A particle to insert: all ranks pass the same list, each keeps those in
+  // its locally owned cells.
+  template <int dim>
+  struct ParticleSeed
+  {
+    Point<dim>          position;
+    Tensor<1, dim>      velocity;
+    RotationVector<dim> angular_velocity;
+    unsigned int        density_class;
+  };
+
+  // Read-only view of the locally owned particles during a DEM step, handed
+  // to the fluid-force model (the coupling) each sub-step.
+  template <int dim>
+  struct ParticleState
+  {
+    const std::vector<Point<dim>>     &position;
+    const std::vector<Tensor<1, dim>> &velocity;
+    const std::vector<double>         &mass;
+    const std::vector<unsigned int>   &density_class;
+  };
+
+  // Per-particle fluid force, split for semi-implicit integration: the
+  // force on particle i is explicit[i] + coefficient[i] (fluid_velocity[i]
+  // - v_i), with the coefficient [kg/s] treated implicitly in v_i.
+  template <int dim>
+  struct FluidForces
+  {
+    std::vector<Tensor<1, dim>> explicit_part;
+    std::vector<double>         coefficient;
+    std::vector<Tensor<1, dim>> fluid_velocity;
+  };
+
+  // What the continuum side provides to the DEM; the contact code never sees
+  // more than this interface.
+  template <int dim>
+  class FluidForceModel
+  {
+  public:
+    virtual ~FluidForceModel() = default;
+    // Fill forces (already sized to the local particles, zeroed) for the
+    // current state.
+    virtual void
+    evaluate(const ParticleState<dim> &state, FluidForces<dim> &forces) = 0;
+  };
+
+  // The discrete element model of MODEL.md section 4. Particles are owned by
+  // a deal.II ParticleHandler (sorting into cells, MPI ownership, ghosts,
+  // mesh changes, output); between re-sorts the time steps run on contiguous
+  // arrays with Verlet neighbour lists built from cell neighbourhoods.
+  template <int dim>
+  class DEMSolver
+  {
+  public:
+    DEMSolver(const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+              const dealii::Mapping<dim, dim> &mapping,
+              const BedGeometry               &geometry,
+              const DEMParameters             &parameters,
+              const Tensor<1, dim>            &gravity,
+              double                           dem_steps_per_collision);
+    ~DEMSolver();
+
+    // Seeded random, non-overlapping insertion of 'number per density'
+    // particles of each class above the static bed (DEMParameters).
+    void
+    insert_random_particles();
+    void
+    insert_particles(const std::vector<ParticleSeed<dim>> &seeds);
+
+    void
+    set_fluid_force_model(FluidForceModel<dim> *model);
+
+    // Advance from time() to t_end in equal sub-steps of at most
+    // time_step().
+    void
+    advance_to(double t_end);
+
+    // Write the array state back into the ParticleHandler (for output, mesh
+    // changes, checkpoints). Cheap to call twice.
+    void
+    synchronize_handler();
+    // After the mesh changed (and the handler was unpacked).
+    void
+    reinit_after_mesh_change();
+
+    const dealii::Particles::ParticleHandler<dim, dim> &
+    particle_handler() const;
+    dealii::Particles::ParticleHandler<dim, dim> &
+    particle_handler();
+
+    double
+    time() const
+    {
+      return current_time;
+    }
+    double
+    time_step() const
+    {
+      return dt_dem;
+    }
+    double
+    smallest_collision_time() const
+    {
+      return t_collision_min;
+    }
+    const DEMParameters &
+    parameters() const
+    {
+      return prm;
+    }
+    double
+    particle_mass(const unsigned int density_class) const;
+
+    // Global (all ranks) diagnostics; collective calls.
+    unsigned int
+    n_particles() const;
+    unsigned int
+    n_removed_particles() const;
+    unsigned long long
+    n_steps() const
+    {
+      return step_count;
+    }
+    unsigned int
+    n_neighbour_list_builds() const
+    {
+      return build_count;
+    }
+    double
+    kinetic_energy() const;
+    // Mean centre height per class (NaN for an empty class).
+    std::vector<double>
+    mean_height_per_class() const;
+    // Force exerted by the particles on wall w at the last step, summed over
+    // particles: walls are x = 0, x = width, floor (then y = 0, y = depth in
+    // 3D).
+    Tensor<1, dim>
+    wall_force(unsigned int w) const;
+    static constexpr unsigned int n_walls = 2 * dim - 1;
+
+    // Locally owned particles in the array order, for tests and output.
+    const std::vector<Point<dim>> &
+    positions() const
+    {
+      return x;
+    }
+    const std::vector<Tensor<1, dim>> &
+    velocities() const
+    {
+      return v;
+    }
+    const std::vector<RotationVector<dim>> &
+    angular_velocities() const
+    {
+      return omega;
+    }
+    const std::vector<unsigned long long> &
+    ids() const
+    {
+      return id;
+    }
+    unsigned int
+    n_local() const
+    {
+      return n_local_particles;
+    }
+
+  private:
+    void
+    compute_time_step(double dem_steps_per_collision);
+    void
+    build_cell_neighbourhoods();
+    void
+    rebuild_neighbour_lists();
+    void
+    handle_particles_outside_domain();
+    void
+    load_arrays_from_handler();
+    void
+    update_ghosts();
+    void
+    step(double h);
+    void
+    compute_forces(double h);
+    void
+    kick(double h);
+
+    const dealii::parallel::distributed::Triangulation<dim, dim> &tria;
+    const dealii::Mapping<dim, dim>                              &mapping;
+    const BedGeometry                                            &geometry;
+    const DEMParameters                                           prm;
+    const Tensor<1, dim>                                          gravity;
+    const unsigned int                                            n_ranks;
+
+    std::unique_ptr<dealii::Particles::ParticleHandler<dim, dim>> handler;
+    FluidForceModel<dim> *fluid_model = nullptr;
+    FluidForces<dim>      fluid_forces;
+
+    double             current_time    = 0.;
+    double             dt_dem          = 0.;
+    double             t_collision_min = 0.;
+    unsigned long long step_count      = 0;
+    unsigned int       build_count     = 0;
+    unsigned int       removed_count   = 0;
+    bool               handler_in_sync = true;
+
+    // Per class (pair) damping coefficients eta_n.
+    std::vector<double> eta_pair, eta_wall, class_mass, class_inertia;
+
+    // Locally owned particles [0, n_local) followed by ghosts.
+    unsigned int                      n_local_particles = 0;
+    std::vector<Point<dim>>           x;
+    std::vector<Tensor<1, dim>>       v;
+    std::vector<RotationVector<dim>>  omega;
+    std::vector<double>               radius;
+    std::vector<double>               mass; // local only
+    std::vector<unsigned int>         cls;
+    std::vector<unsigned long long>   id;
+    std::vector<Tensor<1, dim>>       force;  // local only
+    std::vector<RotationVector<dim>>  torque; // local only
+    std::vector<Point<dim>>           x_at_build;
+
+    // Neighbour lists (CSR), each row sorted by partner id so that forces
+    // sum in the same order whatever the partition.
+    std::vector<unsigned int>   neighbour_begin;
+    std::vector<unsigned int>   neighbour;
+    std::vector<Tensor<1, dim>> neighbour_elongation;
+    std::vector<std::array<Tensor<1, dim>, n_walls>> wall_elongation;
+    std::array<Tensor<1, dim>, n_walls>              wall_force_local;
+
+    double skin = 0., max_radius = 0.;
+    // For each active cell index: cells whose particles can touch it.
+    std::vector<std::vector<unsigned int>> cell_neighbourhood;
+  };
+} // namespace flotsam::dem
+
+#endif

@@ -1,0 +1,34 @@
+#ifndef flotsam_dem_particle_property_h
+#define flotsam_dem_particle_property_h
+
+namespace flotsam::dem
+{
+  // The slots of a particle's property array in the ParticleHandler, the
+  // one place that says what a particle carries between DEM re-sorts, mesh
+  // changes, MPI migration and output. Vectors always take three slots
+  // (the third unused in 2D; angular velocity and torque use only z in 2D).
+  namespace property
+  {
+    enum Index : unsigned int
+    {
+      diameter,
+      density,
+      density_class,
+      velocity_x,
+      velocity_y,
+      velocity_z,
+      angular_velocity_x,
+      angular_velocity_y,
+      angular_velocity_z,
+      force_x, // total force of the last DEM step, for velocity Verlet
+      force_y,
+      force_z,
+      torque_x,
+      torque_y,
+      torque_z,
+      n_properties
+    };
+  } // namespace property
+} // namespace flotsam::dem
+
+#endif

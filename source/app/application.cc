@@ -1,0 +1,1 @@
+namespace flotsam { int run_application(int, char **) { return 0; } }

@@ -1,0 +1,7 @@
+#include <flotsam/app/application.h>
+
+int
+main(int argc, char **argv)
+{
+  return flotsam::run_application(argc, argv);
+}

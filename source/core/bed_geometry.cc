@@ -1,0 +1,157 @@
+#include <deal.II/base/utilities.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <flotsam/core/bed_geometry.h>
+#include <flotsam/core/input_error.h>
+
+#include <fstream>
+
+namespace flotsam
+{
+  using namespace dealii;
+
+  void
+  BedGeometry::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("geometry");
+    prm.declare_entry("width", "0.5", Patterns::Double(0.),
+                      "Bed width, along x [m].");
+    prm.declare_entry("height", "0.8", Patterns::Double(0.),
+                      "Bed height, along y in 2D and z in 3D [m].");
+    prm.declare_entry("depth", "0.05", Patterns::Double(0.),
+                      "Bed depth, along y in 3D; unused in 2D [m].");
+    prm.declare_entry("cells", "72, 114",
+                      Patterns::List(Patterns::Integer(1), 2, 3),
+                      "Number of mesh cells per direction: x, height (2D) or "
+                      "x, depth, height (3D) [-].");
+    prm.declare_entry("mesh file", "", Patterns::Anything(),
+                      "Optional gmsh .msh file with the bed mesh; it must "
+                      "span the box given by width/height/depth and use the "
+                      "boundary ids 0 = walls, 1 = inlet, 2 = outlet. Empty: "
+                      "a structured mesh with 'cells'.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("medium");
+    prm.declare_entry("initial bed height", "0.3", Patterns::Double(0.),
+                      "Height of the static medium bed surface; particles "
+                      "are inserted above it [m].");
+    prm.leave_subsection();
+  }
+
+  void
+  BedGeometry::parse_parameters(ParameterHandler &prm, const unsigned int dim)
+  {
+    prm.enter_subsection("geometry");
+    width     = prm.get_double("width");
+    height    = prm.get_double("height");
+    depth     = prm.get_double("depth");
+    mesh_file = prm.get("mesh file");
+    const auto c = Utilities::string_to_int(
+      Utilities::split_string_list(prm.get("cells")));
+    prm.leave_subsection();
+
+    prm.enter_subsection("medium");
+    static_bed_height = prm.get_double("initial bed height");
+    prm.leave_subsection();
+
+    if (width <= 0. || height <= 0. || (dim == 3 && depth <= 0.))
+      throw InputError("geometry", "width, height (and depth in 3D) must be "
+                                   "positive");
+    if (mesh_file.empty() && c.size() != dim)
+      throw InputError("geometry/cells",
+                       "needs " + std::to_string(dim) +
+                         " values for a " + std::to_string(dim) +
+                         "D simulation, got " + std::to_string(c.size()));
+    cells = {{1, 1, 1}};
+    for (unsigned int d = 0; d < c.size() && d < 3; ++d)
+      cells[d] = c[d];
+    if (static_bed_height >= height)
+      throw InputError("medium/initial bed height",
+                       "the static bed (" + std::to_string(static_bed_height) +
+                         " m) does not fit below the domain height (" +
+                         std::to_string(height) + " m)");
+    if (!mesh_file.empty() && !std::ifstream(mesh_file))
+      throw InputError("geometry/mesh file",
+                       "cannot open '" + mesh_file + "'");
+  }
+
+  template <int dim>
+  double
+  BedGeometry::extent(const unsigned int d) const
+  {
+    if (d == 0)
+      return width;
+    if (d == dim - 1)
+      return height;
+    return depth;
+  }
+
+  template <int dim>
+  void
+  BedGeometry::create_mesh(
+    parallel::distributed::Triangulation<dim, dim> &tria) const
+  {
+    Point<dim> upper;
+    for (unsigned int d = 0; d < dim; ++d)
+      upper[d] = extent<dim>(d);
+
+    if (mesh_file.empty())
+      {
+        std::vector<unsigned int> repetitions(cells.begin(),
+                                              cells.begin() + dim);
+        GridGenerator::subdivided_hyper_rectangle(tria, repetitions,
+                                                  Point<dim>(), upper);
+        for (const auto &cell : tria.active_cell_iterators())
+          for (const auto &face : cell->face_iterators())
+            if (face->at_boundary())
+              {
+                const double z = face->center()[dim - 1];
+                if (std::abs(z) < 1e-12 * height)
+                  face->set_boundary_id(boundary_id::inlet);
+                else if (std::abs(z - height) < 1e-12 * height)
+                  face->set_boundary_id(boundary_id::outlet);
+                else
+                  face->set_boundary_id(boundary_id::wall);
+              }
+        return;
+      }
+
+    GridIn<dim> grid_in(tria);
+    std::ifstream in(mesh_file);
+    try
+      {
+        grid_in.read_msh(in);
+      }
+    catch (const ExceptionBase &e)
+      {
+        throw InputError("geometry/mesh file",
+                         "cannot read '" + mesh_file + "' as gmsh mesh");
+      }
+    // The DEM walls are the planes of the box, so the mesh must fill it.
+    const auto box = GridTools::compute_bounding_box(tria);
+    for (unsigned int d = 0; d < dim; ++d)
+      if (std::abs(box.lower_bound(d)) > 1e-9 * upper[d] ||
+          std::abs(box.upper_bound(d) - upper[d]) > 1e-9 * upper[d])
+        throw InputError("geometry/mesh file",
+                         "mesh '" + mesh_file +
+                           "' does not span [0, width] x [0, height]" +
+                           (dim == 3 ? std::string(" x [0, depth]") : "") +
+                           " as set in section geometry");
+  }
+
+  template double
+  BedGeometry::extent<2>(unsigned int) const;
+  template double
+  BedGeometry::extent<3>(unsigned int) const;
+  template void
+  BedGeometry::create_mesh<2>(
+    parallel::distributed::Triangulation<2, 2> &) const;
+  template void
+  BedGeometry::create_mesh<3>(
+    parallel::distributed::Triangulation<3, 3> &) const;
+} // namespace flotsam

@@ -1,0 +1,89 @@
+#include <flotsam/core/input_error.h>
+#include <flotsam/core/simulation_control.h>
+
+namespace flotsam
+{
+  using dealii::Patterns::Bool;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Integer;
+
+  void
+  SimulationControl::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("simulation");
+    prm.declare_entry("dimension", "2", Integer(2, 3),
+                      "Space dimension of the simulation (2 or 3). In 2D the "
+                      "bed is a slice of width x height; particles are "
+                      "spheres in a slab.");
+    prm.declare_entry("end time", "1", Double(0.),
+                      "Simulated time at which the run stops [s].");
+    prm.declare_entry("output directory", "output",
+                      dealii::Patterns::Anything(),
+                      "Directory for all results (created if missing) [-].");
+    prm.declare_entry("overwrite output", "false", Bool(),
+                      "Allow writing into an output directory that already "
+                      "holds a timeseries.csv of another run [-].");
+    prm.declare_entry("output interval", "0.1", Double(0.),
+                      "Simulated time between field and particle snapshots "
+                      "[s]; 0 disables snapshots.");
+    prm.declare_entry("diagnostics interval", "0.01", Double(0.),
+                      "Simulated time between rows of timeseries.csv [s].");
+    prm.declare_entry("progress interval", "5", Double(0.),
+                      "Wall time between progress lines on screen [s].");
+    prm.declare_entry("gravity", "9.81", Double(0.),
+                      "Magnitude of gravity, acting in -y (2D) or -z (3D) "
+                      "[m/s^2].");
+    prm.leave_subsection();
+
+    prm.enter_subsection("time stepping");
+    prm.declare_entry("initial time step", "1e-4", Double(0.),
+                      "First continuum (outer) time step [s].");
+    prm.declare_entry("minimum time step", "1e-7", Double(0.),
+                      "Smallest continuum time step before the run gives up "
+                      "[s].");
+    prm.declare_entry("maximum time step", "1e-3", Double(0.),
+                      "Largest continuum (outer) time step [s]. Without a "
+                      "continuum, the DEM is advanced in outer steps of this "
+                      "length.");
+    prm.declare_entry("cfl", "0.3", Double(0., 10.),
+                      "Courant number bounding the continuum time step [-].");
+    prm.declare_entry("dem steps per collision", "20", Double(1.),
+                      "DEM step = smallest collision time t_c / this [-].");
+    prm.leave_subsection();
+  }
+
+  void
+  SimulationControl::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("simulation");
+    dimension              = prm.get_integer("dimension");
+    end_time               = prm.get_double("end time");
+    output_directory       = prm.get("output directory");
+    overwrite_output       = prm.get_bool("overwrite output");
+    output_interval        = prm.get_double("output interval");
+    diagnostics_interval   = prm.get_double("diagnostics interval");
+    progress_interval_wall = prm.get_double("progress interval");
+    gravity_magnitude      = prm.get_double("gravity");
+    prm.leave_subsection();
+
+    prm.enter_subsection("time stepping");
+    initial_time_step       = prm.get_double("initial time step");
+    minimum_time_step       = prm.get_double("minimum time step");
+    maximum_time_step       = prm.get_double("maximum time step");
+    cfl                     = prm.get_double("cfl");
+    dem_steps_per_collision = prm.get_double("dem steps per collision");
+    prm.leave_subsection();
+
+    if (output_directory.empty())
+      throw InputError("simulation/output directory", "must not be empty");
+    if (diagnostics_interval <= 0.)
+      throw InputError("simulation/diagnostics interval", "must be > 0");
+    if (minimum_time_step > maximum_time_step)
+      throw InputError("time stepping/minimum time step",
+                       "larger than 'maximum time step'");
+    if (initial_time_step < minimum_time_step ||
+        initial_time_step > maximum_time_step)
+      throw InputError("time stepping/initial time step",
+                       "outside [minimum time step, maximum time step]");
+  }
+} // namespace flotsam
