@@ -1,1 +1,138 @@
-namespace flotsam { int run_application(int, char **) { return 0; } }
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <flotsam/app/application.h>
+#include <flotsam/core/input_error.h>
+#include <flotsam/core/parameters.h>
+#include <flotsam/simulation/simulation.h>
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+namespace flotsam
+{
+  namespace
+  {
+    const char *usage =
+      "usage: flotsam [--help] [--print-parameters] [--dry-run] FILE.prm\n"
+      "  --help              this text\n"
+      "  --print-parameters  every parameter with its default, allowed values\n"
+      "                      and documentation (units), then exit\n"
+      "  --dry-run           read and check FILE.prm, set up mesh and\n"
+      "                      particles, then stop without writing output\n";
+
+    // deal.II's parameter exceptions carry a readable message after their
+    // banner; keep only that part.
+    std::string
+    parameter_error_text(const dealii::ExceptionBase &e)
+    {
+      std::ostringstream s;
+      e.print_info(s);
+      std::string text = s.str();
+      while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
+        text.pop_back();
+      return text;
+    }
+  } // namespace
+
+  int
+  run_application(int argc, char **argv)
+  {
+    dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+    const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+
+    bool        print_parameters = false, dry_run = false;
+    std::string filename;
+    for (int a = 1; a < argc; ++a)
+      {
+        const std::string arg = argv[a];
+        if (arg == "--help" || arg == "-h")
+          {
+            if (root)
+              std::cout << usage;
+            return 0;
+          }
+        else if (arg == "--print-parameters")
+          print_parameters = true;
+        else if (arg == "--dry-run")
+          dry_run = true;
+        else if (!arg.empty() && arg[0] == '-')
+          {
+            if (root)
+              std::cerr << "flotsam: unknown option '" << arg << "'\n" << usage;
+            return 1;
+          }
+        else if (filename.empty())
+          filename = arg;
+        else
+          {
+            if (root)
+              std::cerr << "flotsam: more than one parameter file given\n" << usage;
+            return 1;
+          }
+      }
+
+    dealii::ParameterHandler prm;
+    Parameters::declare_parameters(prm);
+    if (print_parameters)
+      {
+        if (root)
+          prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
+        return 0;
+      }
+    if (filename.empty())
+      {
+        if (root)
+          std::cerr << "flotsam: no parameter file given\n" << usage;
+        return 1;
+      }
+
+    const auto report = [&](const std::string &what) {
+      if (root)
+        std::cerr << "flotsam: error in " << filename << ": " << what << std::endl;
+      return 1;
+    };
+
+    Parameters parameters;
+    try
+      {
+        if (!std::ifstream(filename))
+          return report("cannot open the file");
+        prm.parse_input(filename);
+        parameters.parse_parameters(prm);
+      }
+    catch (const InputError &e)
+      {
+        return report(e.what());
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        return report(parameter_error_text(e));
+      }
+
+    try
+      {
+        run_simulation(parameters, dry_run);
+      }
+    catch (const InputError &e)
+      {
+        return report(e.what());
+      }
+    catch (const RunError &e)
+      {
+        if (root)
+          std::cerr << "flotsam: run stopped: " << e.what() << std::endl;
+        return 2;
+      }
+    catch (const std::exception &e)
+      {
+        if (root)
+          std::cerr << "flotsam: internal error: " << e.what() << std::endl;
+        return 3;
+      }
+    return 0;
+  }
+} // namespace flotsam

@@ -30,6 +30,9 @@ namespace flotsam
                       "Simulated time between rows of timeseries.csv [s].");
     prm.declare_entry("progress interval", "5", Double(0.),
                       "Wall time between progress lines on screen [s].");
+    prm.declare_entry("timer summary", "true", Bool(),
+                      "Print the wall time spent per part of the algorithm "
+                      "at the end of the run [-].");
     prm.declare_entry("gravity", "9.81", Double(0.),
                       "Magnitude of gravity, acting in -y (2D) or -z (3D) "
                       "[m/s^2].");
@@ -63,6 +66,7 @@ namespace flotsam
     output_interval        = prm.get_double("output interval");
     diagnostics_interval   = prm.get_double("diagnostics interval");
     progress_interval_wall = prm.get_double("progress interval");
+    timer_summary          = prm.get_bool("timer summary");
     gravity_magnitude      = prm.get_double("gravity");
     prm.leave_subsection();
 

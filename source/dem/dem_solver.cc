@@ -155,6 +155,13 @@ namespace flotsam::dem
   }
 
   template <int dim>
+  MPI_Comm
+  DEMSolver<dim>::communicator() const
+  {
+    return tria.get_communicator();
+  }
+
+  template <int dim>
   double
   DEMSolver<dim>::particle_mass(const unsigned int density_class) const
   {

@@ -19,6 +19,7 @@ namespace flotsam
     double       output_interval;
     double       diagnostics_interval;
     double       progress_interval_wall;
+    bool         timer_summary;
     double       gravity_magnitude;
 
     double       initial_time_step;

@@ -1,6 +1,7 @@
 #ifndef flotsam_dem_dem_solver_h
 #define flotsam_dem_dem_solver_h
 
+#include <mpi.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
@@ -145,6 +146,8 @@ namespace flotsam::dem
     {
       return t_collision_min;
     }
+    MPI_Comm
+    communicator() const;
     const DEMParameters &
     parameters() const
     {
@@ -195,6 +198,11 @@ namespace flotsam::dem
     angular_velocities() const
     {
       return omega;
+    }
+    const std::vector<unsigned int> &
+    density_classes() const
+    {
+      return cls;
     }
     const std::vector<unsigned long long> &
     ids() const

@@ -1,0 +1,32 @@
+#ifndef flotsam_core_parameters_h
+#define flotsam_core_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <flotsam/core/bed_geometry.h>
+#include <flotsam/core/simulation_control.h>
+#include <flotsam/dem/dem_parameters.h>
+#include <flotsam/diagnostics/bed_diagnostics.h>
+#include <flotsam/simulation/mesh_adaptation.h>
+
+#include <string>
+
+namespace flotsam
+{
+  // All entries of a run; each member declares and parses its own section.
+  struct Parameters
+  {
+    SimulationControl             control;
+    BedGeometry                   geometry;
+    dem::DEMParameters            particles;
+    MeshAdaptationParameters      adaptation;
+    diagnostics::LayerParameters  layers;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+  };
+} // namespace flotsam
+
+#endif

@@ -1,0 +1,71 @@
+#ifndef flotsam_diagnostics_bed_diagnostics_h
+#define flotsam_diagnostics_bed_diagnostics_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <flotsam/dem/dem_solver.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace flotsam::diagnostics
+{
+  struct LayerParameters
+  {
+    double       layer_thickness;
+    unsigned int n_layers;
+    double       averaging_start;
+    double       averaging_end;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+  };
+
+  // The columns of timeseries.csv (CASES.md contract, in that order, then
+  // flotsam's own) for the given density classes.
+  std::vector<std::string>
+  timeseries_columns(const std::vector<double> &densities);
+
+  // Column suffix of a density class: the density as an integer.
+  std::string
+  class_suffix(double density);
+
+  // The timeseries values the DEM provides now; collective.
+  template <int dim>
+  std::map<std::string, double>
+  particle_timeseries_values(const dem::DEMSolver<dim> &dem);
+
+  // Where each density class sits: the share of its mass in each horizontal
+  // layer (bottom to top; particles above the top layer count in it),
+  // averaged over the samples taken inside the averaging window, as in the
+  // sliced-bed experiment.
+  template <int dim>
+  class LayerStatistics
+  {
+  public:
+    LayerStatistics(const LayerParameters &parameters, const dem::DEMParameters &dem);
+
+    void
+    sample(double time, const dem::DEMSolver<dim> &dem);
+    unsigned int
+    n_samples() const
+    {
+      return samples;
+    }
+    // Collective; rank 0 writes.
+    void
+    write(const std::string &filename, MPI_Comm comm) const;
+
+  private:
+    LayerParameters     prm;
+    std::vector<double> densities;
+    // mass share sums [layer * n_classes + class]
+    std::vector<double> share_sum;
+    unsigned int        samples = 0;
+  };
+} // namespace flotsam::diagnostics
+
+#endif

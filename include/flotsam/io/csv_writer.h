@@ -1,0 +1,34 @@
+#ifndef flotsam_io_csv_writer_h
+#define flotsam_io_csv_writer_h
+
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace flotsam::io
+{
+  // A CSV file with a fixed header; each row gives values by column name,
+  // and columns without a value are written as 'nan' so that every run has
+  // the same layout. Only the process that owns it writes (rank 0).
+  class CSVWriter
+  {
+  public:
+    CSVWriter(const std::string &filename, std::vector<std::string> columns);
+
+    void
+    write_row(const std::map<std::string, double> &values);
+
+    const std::vector<std::string> &
+    columns() const
+    {
+      return column_names;
+    }
+
+  private:
+    std::vector<std::string> column_names;
+    std::ofstream            out;
+  };
+} // namespace flotsam::io
+
+#endif

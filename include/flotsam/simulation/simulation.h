@@ -1,0 +1,74 @@
+#ifndef flotsam_simulation_simulation_h
+#define flotsam_simulation_simulation_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/timer.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/fe/mapping_q.h>
+
+#include <flotsam/core/parameters.h>
+#include <flotsam/diagnostics/bed_diagnostics.h>
+#include <flotsam/dem/dem_solver.h>
+#include <flotsam/io/csv_writer.h>
+#include <flotsam/io/snapshot_writer.h>
+
+#include <memory>
+
+namespace flotsam
+{
+  // One run: owns the mesh and the physics, and the order of operations
+  // (NUMERICS.md "Reference time step").
+  template <int dim>
+  class Simulation
+  {
+  public:
+    Simulation(const Parameters &parameters, MPI_Comm comm);
+
+    // Mesh, particles and every input check; writes nothing.
+    void
+    setup();
+    void
+    run();
+
+  private:
+    void
+    prepare_output_directory();
+    double
+    next_time_step() const;
+    void
+    advance_particles(double t_end);
+    void
+    adapt_mesh_if_due();
+    void
+    write_diagnostics();
+    void
+    write_snapshot();
+    void
+    report_progress(bool force);
+    void
+    print_summary();
+
+    const Parameters                               prm;
+    MPI_Comm                                       comm;
+    dealii::ConditionalOStream                     pcout;
+    dealii::TimerOutput                            timer;
+    dealii::parallel::distributed::Triangulation<dim, dim> tria;
+    dealii::MappingQ<dim>                          mapping;
+    std::unique_ptr<dem::DEMSolver<dim>>           dem;
+    std::unique_ptr<io::CSVWriter>                 timeseries;
+    std::unique_ptr<io::SnapshotWriter<dim>>       snapshots;
+    std::unique_ptr<diagnostics::LayerStatistics<dim>> layers;
+
+    double       time = 0., last_dt = 0.;
+    unsigned int step_number = 0, n_diagnostics = 0, n_snapshots = 0;
+    double       wall_start = 0., wall_last_progress = 0.;
+  };
+
+  // Run (or only set up, for --dry-run) in the dimension of the parameters.
+  void
+  run_simulation(const Parameters &parameters, bool dry_run);
+} // namespace flotsam
+
+#endif

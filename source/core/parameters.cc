@@ -1,0 +1,24 @@
+#include <flotsam/core/parameters.h>
+
+namespace flotsam
+{
+  void
+  Parameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    SimulationControl::declare_parameters(prm);
+    BedGeometry::declare_parameters(prm);
+    dem::DEMParameters::declare_parameters(prm);
+    MeshAdaptationParameters::declare_parameters(prm);
+    diagnostics::LayerParameters::declare_parameters(prm);
+  }
+
+  void
+  Parameters::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    control.parse_parameters(prm);
+    geometry.parse_parameters(prm, control.dimension);
+    particles.parse_parameters(prm);
+    adaptation.parse_parameters(prm);
+    layers.parse_parameters(prm);
+  }
+} // namespace flotsam

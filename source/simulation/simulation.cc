@@ -1,0 +1,250 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
+#include <deal.II/particles/particle_handler.h>
+
+#include <flotsam/core/input_error.h>
+#include <flotsam/simulation/simulation.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace flotsam
+{
+  using namespace dealii;
+
+  namespace
+  {
+    double
+    wall_seconds()
+    {
+      return std::chrono::duration<double>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+    }
+
+    // Events (diagnostics rows, snapshots, the end) fall on multiples of
+    // their interval; steps are shortened to land on them.
+    double
+    event_time(const unsigned int n, const double interval)
+    {
+      return n * interval;
+    }
+  } // namespace
+
+  template <int dim>
+  Simulation<dim>::Simulation(const Parameters &parameters, MPI_Comm comm)
+    : prm(parameters)
+    , comm(comm)
+    , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
+    , timer(comm,
+            pcout,
+            prm.control.timer_summary ? TimerOutput::summary : TimerOutput::never,
+            TimerOutput::wall_times)
+    , tria(comm)
+    , mapping(1)
+  {}
+
+  template <int dim>
+  void
+  Simulation<dim>::setup()
+  {
+    TimerOutput::Scope t(timer, "setup");
+    prm.geometry.create_mesh(tria);
+    dem = std::make_unique<dem::DEMSolver<dim>>(
+      tria, mapping, prm.geometry, prm.particles,
+      prm.control.template gravity<dim>(), prm.control.dem_steps_per_collision);
+    dem->insert_random_particles();
+
+    pcout << "flotsam: " << dim << "D bed " << prm.geometry.width << " m x "
+          << prm.geometry.height << " m"
+          << (dim == 3 ? " x " + std::to_string(prm.geometry.depth) + " m" : "")
+          << ", " << tria.n_global_active_cells() << " cells, "
+          << Utilities::MPI::n_mpi_processes(comm) << " MPI rank(s)\n"
+          << "flotsam: " << dem->n_particles() << " particles of "
+          << prm.particles.diameter << " m in " << prm.particles.n_classes()
+          << " density classes; smallest collision time "
+          << dem->smallest_collision_time() << " s, DEM step "
+          << dem->time_step() << " s" << std::endl;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::prepare_output_directory()
+  {
+    const std::filesystem::path dir(prm.control.output_directory);
+    const bool earlier_run = std::filesystem::exists(dir / "timeseries.csv");
+    if (earlier_run && !prm.control.overwrite_output)
+      throw InputError("simulation/output directory",
+                       "'" + dir.string() +
+                         "' holds the results of an earlier run; choose "
+                         "another directory or set 'overwrite output = true'");
+    if (earlier_run)
+      pcout << "flotsam: overwriting the earlier results in " << dir.string()
+            << std::endl;
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      std::filesystem::create_directories(dir);
+    MPI_Barrier(comm);
+
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      timeseries = std::make_unique<io::CSVWriter>(
+        (dir / "timeseries.csv").string(),
+        diagnostics::timeseries_columns(prm.particles.densities));
+    snapshots = std::make_unique<io::SnapshotWriter<dim>>(
+      dir.string(), prm.particles.slab_thickness);
+    layers = std::make_unique<diagnostics::LayerStatistics<dim>>(prm.layers,
+                                                                 prm.particles);
+  }
+
+  // The outer (continuum) step. Without the continuum it only bounds the
+  // span of a DEM sub-cycle; it lands on the next event.
+  template <int dim>
+  double
+  Simulation<dim>::next_time_step() const
+  {
+    double next_event = prm.control.end_time;
+    next_event = std::min(next_event,
+                          event_time(n_diagnostics, prm.control.diagnostics_interval));
+    if (prm.control.output_interval > 0.)
+      next_event =
+        std::min(next_event, event_time(n_snapshots, prm.control.output_interval));
+    return std::min(prm.control.maximum_time_step, next_event - time);
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::advance_particles(const double t_end)
+  {
+    TimerOutput::Scope t(timer, "DEM");
+    dem->advance_to(t_end);
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::adapt_mesh_if_due()
+  {
+    if (!prm.adaptation.enabled || step_number % prm.adaptation.interval != 0)
+      return;
+    TimerOutput::Scope t(timer, "mesh adaptation");
+    refine_around_particles(tria, *dem, prm.adaptation);
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::write_diagnostics()
+  {
+    TimerOutput::Scope t(timer, "diagnostics");
+    auto row    = diagnostics::particle_timeseries_values(*dem);
+    row["time"] = time;
+    row["dt"]   = last_dt;
+    if (timeseries)
+      timeseries->write_row(row);
+    layers->sample(time, *dem);
+    ++n_diagnostics;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::write_snapshot()
+  {
+    TimerOutput::Scope t(timer, "output");
+    dem->synchronize_handler();
+    snapshots->write(time, tria, dem->particle_handler());
+    ++n_snapshots;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::report_progress(const bool force)
+  {
+    const double now = wall_seconds();
+    if (!force && (prm.control.progress_interval_wall <= 0. ||
+                   now - wall_last_progress < prm.control.progress_interval_wall))
+      return;
+    wall_last_progress = now;
+    const double elapsed = now - wall_start;
+    const double left =
+      time > 0. ? elapsed * (prm.control.end_time - time) / time : 0.;
+    std::ostringstream line;
+    line << "t = " << std::setprecision(4) << std::fixed << time << " s"
+         << "  step " << step_number << "  dt = " << std::scientific
+         << std::setprecision(2) << last_dt << " s  dt_dem = " << dem->time_step()
+         << " s  wall " << std::fixed << std::setprecision(1) << elapsed
+         << " s  left ~" << left << " s";
+    pcout << line.str() << std::endl;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::print_summary()
+  {
+    const auto heights = dem->mean_height_per_class();
+    std::ostringstream line;
+    line << "flotsam: t = " << time << " s, " << dem->n_particles()
+         << " particles in the bed (" << dem->n_removed_particles()
+         << " removed); mean height per class [m]:";
+    for (unsigned int c = 0; c < heights.size(); ++c)
+      line << ' ' << diagnostics::class_suffix(prm.particles.densities[c])
+           << ": " << std::setprecision(4) << heights[c];
+    pcout << line.str() << '\n'
+          << "flotsam: results in " << prm.control.output_directory
+          << "/ (timeseries.csv, layers.csv, solution.pvd/.xdmf, "
+             "particles.pvd/.h5)"
+          << std::endl;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::run()
+  {
+    prepare_output_directory();
+    wall_start = wall_last_progress = wall_seconds();
+    write_diagnostics();
+    if (prm.control.output_interval > 0.)
+      write_snapshot();
+
+    while (time < prm.control.end_time * (1. - 1e-12))
+      {
+        last_dt = next_time_step();
+        advance_particles(time + last_dt); // NUMERICS.md step 1
+        time += last_dt;
+        ++step_number;
+        adapt_mesh_if_due();
+        if (time >= event_time(n_diagnostics, prm.control.diagnostics_interval) *
+                      (1. - 1e-12))
+          write_diagnostics();
+        if (prm.control.output_interval > 0. &&
+            time >= event_time(n_snapshots, prm.control.output_interval) *
+                      (1. - 1e-12))
+          write_snapshot();
+        report_progress(false);
+      }
+
+    layers->write(prm.control.output_directory + "/layers.csv", comm);
+    print_summary();
+  }
+
+  template <int dim>
+  void
+  run_dimension(const Parameters &parameters, const bool dry_run)
+  {
+    Simulation<dim> simulation(parameters, MPI_COMM_WORLD);
+    simulation.setup();
+    if (!dry_run)
+      simulation.run();
+  }
+
+  void
+  run_simulation(const Parameters &parameters, const bool dry_run)
+  {
+    if (parameters.control.dimension == 2)
+      run_dimension<2>(parameters, dry_run);
+    else
+      run_dimension<3>(parameters, dry_run);
+  }
+
+  template class Simulation<2>;
+  template class Simulation<3>;
+} // namespace flotsam
