@@ -31,9 +31,10 @@ namespace flotsam
     {
       std::ostringstream s;
       e.print_info(s);
-      std::string text = s.str();
-      while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
-        text.pop_back();
+      std::string text, word;
+      std::istringstream words(s.str());
+      while (words >> word)
+        text += (text.empty() ? "" : " ") + word;
       return text;
     }
   } // namespace
@@ -41,7 +42,6 @@ namespace flotsam
   int
   run_application(int argc, char **argv)
   {
-    dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
     const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
 
     bool        print_parameters = false, dry_run = false;

@@ -33,6 +33,9 @@ namespace flotsam
     prm.declare_entry("timer summary", "true", Bool(),
                       "Print the wall time spent per part of the algorithm "
                       "at the end of the run [-].");
+    prm.declare_entry("echo diagnostics", "false", Bool(),
+                      "Also print the particle columns of each "
+                      "timeseries.csv row on screen [-].");
     prm.declare_entry("gravity", "9.81", Double(0.),
                       "Magnitude of gravity, acting in -y (2D) or -z (3D) "
                       "[m/s^2].");
@@ -67,6 +70,7 @@ namespace flotsam
     diagnostics_interval   = prm.get_double("diagnostics interval");
     progress_interval_wall = prm.get_double("progress interval");
     timer_summary          = prm.get_bool("timer summary");
+    echo_timeseries        = prm.get_bool("echo diagnostics");
     gravity_magnitude      = prm.get_double("gravity");
     prm.leave_subsection();
 

@@ -264,10 +264,13 @@ namespace flotsam::dem
     const types::particle_index first_id = handler->get_next_free_particle_index();
     std::vector<double> props(property::n_properties, 0.);
     typename Triangulation<dim>::active_cell_iterator hint;
+    unsigned int                                      n_inserted = 0;
     for (unsigned int k = 0; k < seeds.size(); ++k)
       {
         const auto &s = seeds[k];
         AssertThrow(s.density_class < prm.n_classes(), ExcInternalError());
+        // A point in another rank's part may lie in an artificial cell, where
+        // the search can fail: such points are simply not ours.
         std::pair<typename Triangulation<dim>::active_cell_iterator, Point<dim>>
           found;
         try
@@ -276,13 +279,13 @@ namespace flotsam::dem
           }
         catch (...)
           {
-            throw InputError("particles", "a particle position lies outside the mesh");
+            continue;
           }
-        if (found.first == tria.end() || found.first.state() != IteratorState::valid)
-          throw InputError("particles", "a particle position lies outside the mesh");
-        hint = found.first;
-        if (!found.first->is_locally_owned())
+        if (found.first.state() != IteratorState::valid ||
+            !found.first->is_locally_owned())
           continue;
+        hint = found.first;
+        ++n_inserted;
         std::fill(props.begin(), props.end(), 0.);
         props[property::diameter]      = prm.diameter;
         props[property::density]       = prm.densities[s.density_class];
@@ -300,6 +303,8 @@ namespace flotsam::dem
                                  ArrayView<const double>(props.data(), props.size()));
       }
     handler->update_cached_numbers();
+    if (Utilities::MPI::sum(n_inserted, tria.get_communicator()) != seeds.size())
+      throw InputError("particles", "a particle position lies outside the mesh");
     rebuild_neighbour_lists();
   }
 

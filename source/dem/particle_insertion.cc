@@ -24,7 +24,7 @@ namespace flotsam::dem
       cross_section *= geometry.depth;
     const double layer =
       std::max(n * footprint / (cross_section * prm.insertion_volume_fraction),
-               prm.diameter);
+               2. * prm.diameter);
 
     // Keep a small gap to the walls so no particle starts in contact.
     const double gap = 1e-3 * prm.diameter;

@@ -7,6 +7,7 @@
 #include <flotsam/simulation/simulation.h>
 
 #include <chrono>
+#include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -61,13 +62,19 @@ namespace flotsam
     pcout << "flotsam: " << dim << "D bed " << prm.geometry.width << " m x "
           << prm.geometry.height << " m"
           << (dim == 3 ? " x " + std::to_string(prm.geometry.depth) + " m" : "")
-          << ", " << tria.n_global_active_cells() << " cells, "
-          << Utilities::MPI::n_mpi_processes(comm) << " MPI rank(s)\n"
+          << ", " << tria.n_global_active_cells() << " cells\n"
           << "flotsam: " << dem->n_particles() << " particles of "
           << prm.particles.diameter << " m in " << prm.particles.n_classes()
           << " density classes; smallest collision time "
           << dem->smallest_collision_time() << " s, DEM step "
           << dem->time_step() << " s" << std::endl;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::suppress_timer_summary()
+  {
+    timer.disable_output();
   }
 
   template <int dim>
@@ -81,9 +88,6 @@ namespace flotsam
                        "'" + dir.string() +
                          "' holds the results of an earlier run; choose "
                          "another directory or set 'overwrite output = true'");
-    if (earlier_run)
-      pcout << "flotsam: overwriting the earlier results in " << dir.string()
-            << std::endl;
     if (Utilities::MPI::this_mpi_process(comm) == 0)
       std::filesystem::create_directories(dir);
     MPI_Barrier(comm);
@@ -141,6 +145,17 @@ namespace flotsam
     row["dt"]   = last_dt;
     if (timeseries)
       timeseries->write_row(row);
+    if (prm.control.echo_timeseries)
+      {
+        std::ostringstream line;
+        line << "diagnostics: time " << time << " n_particles " << row["n_particles"]
+             << std::setprecision(9);
+        for (const double rho : prm.particles.densities)
+          line << " mean_height_" << diagnostics::class_suffix(rho) << ' '
+               << row["mean_height_" + diagnostics::class_suffix(rho)];
+        line << " kinetic_energy " << row["kinetic_energy"];
+        pcout << line.str() << std::endl;
+      }
     layers->sample(time, *dem);
     ++n_diagnostics;
   }
@@ -172,7 +187,8 @@ namespace flotsam
          << "  step " << step_number << "  dt = " << std::scientific
          << std::setprecision(2) << last_dt << " s  dt_dem = " << dem->time_step()
          << " s  wall " << std::fixed << std::setprecision(1) << elapsed
-         << " s  left ~" << left << " s";
+         << " s  left ~" << left << " s  (" << Utilities::MPI::n_mpi_processes(comm)
+         << " MPI rank(s))";
     pcout << line.str() << std::endl;
   }
 
@@ -230,10 +246,26 @@ namespace flotsam
   void
   run_dimension(const Parameters &parameters, const bool dry_run)
   {
-    Simulation<dim> simulation(parameters, MPI_COMM_WORLD);
-    simulation.setup();
-    if (!dry_run)
-      simulation.run();
+    // Errors are collective (every rank throws); they leave the simulation
+    // only after it is destroyed, so that its timer does not report on a
+    // run that never happened.
+    std::exception_ptr failure;
+    {
+      Simulation<dim> simulation(parameters, MPI_COMM_WORLD);
+      try
+        {
+          simulation.setup();
+          if (!dry_run)
+            simulation.run();
+        }
+      catch (...)
+        {
+          failure = std::current_exception();
+          simulation.suppress_timer_summary();
+        }
+    }
+    if (failure)
+      std::rethrow_exception(failure);
   }
 
   void

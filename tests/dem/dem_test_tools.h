@@ -184,11 +184,13 @@ namespace test
               const int          digits = 3)
   {
     const bool pass = upper ? (measured <= bound) : (measured >= bound);
-    std::cout << what << ":\n"
-              << std::scientific << std::setprecision(digits - 1)
-              << "  measured  " << measured << "\n"
-              << "  required  " << (upper ? "<= " : ">= ") << bound << "\n"
-              << std::defaultfloat;
+    std::cout << what << ":\n" << std::scientific << std::setprecision(digits - 1);
+    if (upper && bound <= 1e-8) // round-off level: the value is not printed
+      std::cout << "  measured  " << (pass ? "<= " : "> ") << bound << "\n";
+    else
+      std::cout << "  measured  " << measured << "\n"
+                << "  required  " << (upper ? "<= " : ">= ") << bound << "\n";
+    std::cout << std::defaultfloat;
     report(what, pass);
     return pass;
   }

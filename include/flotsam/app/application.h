@@ -5,7 +5,8 @@ namespace flotsam
 {
   // The whole command-line program: flotsam [--help] [--print-parameters]
   // [--dry-run] FILE.prm. Returns the process exit status; input errors are
-  // reported as one message, never as an exception dump.
+  // reported as one message, never as an exception dump. MPI must be
+  // initialised by the caller.
   int
   run_application(int argc, char **argv);
 } // namespace flotsam

@@ -20,6 +20,7 @@ namespace flotsam
     double       diagnostics_interval;
     double       progress_interval_wall;
     bool         timer_summary;
+    bool         echo_timeseries;
     double       gravity_magnitude;
 
     double       initial_time_step;

@@ -31,6 +31,8 @@ namespace flotsam
     setup();
     void
     run();
+    void
+    suppress_timer_summary();
 
   private:
     void
