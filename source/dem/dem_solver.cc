@@ -201,6 +201,10 @@ namespace flotsam::dem
     const auto   vertex_to_cells = GridTools::vertex_to_cell_map(tria);
 
     cell_neighbourhood.assign(tria.n_active_cells(), {});
+    cell_owner.assign(tria.n_active_cells(), numbers::invalid_unsigned_int);
+    for (const auto &cell : tria.active_cell_iterators())
+      if (!cell->is_artificial())
+        cell_owner[cell->active_cell_index()] = cell->subdomain_id();
     bool                      needs_artificial = false;
     std::vector<bool>         seen(tria.n_active_cells(), false);
     std::vector<unsigned int> touched;
@@ -407,7 +411,7 @@ namespace flotsam::dem
     force.clear();
     torque.clear();
     constexpr unsigned int nr = RotationVector<dim>::dimension;
-    const auto             load = [&](const auto &p, const bool local) {
+    const auto             load = [&](const auto &p) {
       const auto props = p->get_properties();
       x.push_back(p->get_location());
       Tensor<1, dim>      vi;
@@ -428,18 +432,12 @@ namespace flotsam::dem
       radius.push_back(0.5 * props[property::diameter]);
       cls.push_back(static_cast<unsigned int>(props[property::density_class]));
       id.push_back(p->get_id());
-      if (local)
-        {
-          mass.push_back(class_mass[cls.back()]);
-          force.push_back(fi);
-          torque.push_back(ti);
-        }
+      mass.push_back(class_mass[cls.back()]);
+      force.push_back(fi);
+      torque.push_back(ti);
     };
     for (auto p = handler->begin(); p != handler->end(); ++p)
-      load(p, true);
-    if (n_ranks > 1)
-      for (auto p = handler->begin_ghost(); p != handler->end_ghost(); ++p)
-        load(p, false);
+      load(p);
   }
 
   template <int dim>
@@ -461,20 +459,16 @@ namespace flotsam::dem
     synchronize_handler();
     handle_particles_outside_domain();
     handler->sort_particles_into_subdomains_and_cells();
-    if (n_ranks > 1)
-      handler->exchange_ghost_particles(true);
     load_arrays_from_handler();
+    exchange_ghosts();
 
-    const unsigned int n_all = x.size();
     std::vector<std::vector<unsigned int>> in_cell(tria.n_active_cells());
     {
       unsigned int i = 0;
       for (auto p = handler->begin(); p != handler->end(); ++p, ++i)
         in_cell[p->get_surrounding_cell()->active_cell_index()].push_back(i);
-      if (n_ranks > 1)
-        for (auto p = handler->begin_ghost(); p != handler->end_ghost(); ++p, ++i)
-          in_cell[p->get_surrounding_cell()->active_cell_index()].push_back(i);
-      AssertThrow(i == n_all, ExcInternalError());
+      for (unsigned int g = 0; g < ghost_cell.size(); ++g)
+        in_cell[ghost_cell[g]].push_back(n_local_particles + g);
     }
 
     neighbour_begin.assign(n_local_particles + 1, 0);
@@ -521,35 +515,130 @@ namespace flotsam::dem
 
   template <int dim>
   void
+  DEMSolver<dim>::prepare_for_mesh_change()
+  {
+    synchronize_handler();
+    handle_particles_outside_domain();
+    handler->sort_particles_into_subdomains_and_cells();
+  }
+
+  template <int dim>
+  void
   DEMSolver<dim>::reinit_after_mesh_change()
   {
-    // The caller synchronized the handler before the mesh change; the arrays
-    // still hold the same state (in the old order), with the contact history.
+    // prepare_for_mesh_change() synchronized the handler; the arrays still
+    // hold the same state (in the old order), with the contact history.
     AssertThrow(handler_in_sync, ExcInternalError());
     build_cell_neighbourhoods();
     rebuild_neighbour_lists();
   }
 
+  // Each local particle goes to every rank owning a cell within contact
+  // range of its cell; the receiver files it under that (ghost) cell.
+  template <int dim>
+  void
+  DEMSolver<dim>::exchange_ghosts()
+  {
+    ghost_send_list.clear();
+    ghost_cell.clear();
+    if (n_ranks == 1)
+      return;
+    const unsigned int     me = tria.locally_owned_subdomain();
+    constexpr unsigned int nr = RotationVector<dim>::dimension;
+    std::map<unsigned int, std::vector<double>> send;
+    std::vector<unsigned int>                   ranks;
+    unsigned int                                i = 0;
+    for (auto p = handler->begin(); p != handler->end(); ++p, ++i)
+      {
+        const auto cell = p->get_surrounding_cell();
+        ranks.clear();
+        for (const unsigned int n : cell_neighbourhood[cell->active_cell_index()])
+          if (cell_owner[n] != me)
+            ranks.push_back(cell_owner[n]);
+        std::sort(ranks.begin(), ranks.end());
+        ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
+        const auto cell_id = cell->id().template to_binary<dim>();
+        for (const unsigned int r : ranks)
+          {
+            ghost_send_list[r].push_back(i);
+            auto &buffer = send[r];
+            buffer.push_back(id[i]);
+            buffer.insert(buffer.end(), cell_id.begin(), cell_id.end());
+            buffer.push_back(cls[i]);
+            buffer.push_back(radius[i]);
+            for (unsigned int d = 0; d < dim; ++d)
+              buffer.push_back(x[i][d]);
+            for (unsigned int d = 0; d < dim; ++d)
+              buffer.push_back(v[i][d]);
+            for (unsigned int d = 0; d < nr; ++d)
+              buffer.push_back(omega[i][d]);
+          }
+      }
+    const auto received = Utilities::MPI::some_to_some(tria.get_communicator(), send);
+    constexpr unsigned int stride = 1 + 4 + 2 + 2 * dim + nr;
+    for (const auto &[rank, buffer] : received)
+      for (unsigned int k = 0; k + stride <= buffer.size(); k += stride)
+        {
+          const double *b = &buffer[k];
+          id.push_back(static_cast<unsigned long long>(b[0]));
+          CellId::binary_type cell_id;
+          for (unsigned int c = 0; c < 4; ++c)
+            cell_id[c] = static_cast<unsigned int>(b[1 + c]);
+          ghost_cell.push_back(
+            tria.create_cell_iterator(CellId(cell_id))->active_cell_index());
+          cls.push_back(static_cast<unsigned int>(b[5]));
+          radius.push_back(b[6]);
+          Point<dim>          xi;
+          Tensor<1, dim>      vi;
+          RotationVector<dim> wi;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              xi[d] = b[7 + d];
+              vi[d] = b[7 + dim + d];
+            }
+          for (unsigned int d = 0; d < nr; ++d)
+            wi[d] = b[7 + 2 * dim + d];
+          x.push_back(xi);
+          v.push_back(vi);
+          omega.push_back(wi);
+        }
+  }
+
+  // Same senders, receivers and order as the last exchange_ghosts().
   template <int dim>
   void
   DEMSolver<dim>::update_ghosts()
   {
     if (n_ranks == 1)
       return;
-    handler_in_sync = false;
-    synchronize_handler();
-    handler->update_ghost_particles();
     constexpr unsigned int nr = RotationVector<dim>::dimension;
-    unsigned int           i  = n_local_particles;
-    for (auto p = handler->begin_ghost(); p != handler->end_ghost(); ++p, ++i)
+    std::map<unsigned int, std::vector<double>> send;
+    for (const auto &[rank, particles] : ghost_send_list)
       {
-        const auto props = p->get_properties();
-        x[i]             = p->get_location();
-        for (unsigned int d = 0; d < dim; ++d)
-          v[i][d] = props[property::velocity_x + d];
-        for (unsigned int d = 0; d < nr; ++d)
-          omega[i][d] = props[property::angular_velocity_z + 1 - nr + d];
+        auto &buffer = send[rank];
+        buffer.reserve(particles.size() * (2 * dim + nr));
+        for (const unsigned int i : particles)
+          {
+            for (unsigned int d = 0; d < dim; ++d)
+              buffer.push_back(x[i][d]);
+            for (unsigned int d = 0; d < dim; ++d)
+              buffer.push_back(v[i][d]);
+            for (unsigned int d = 0; d < nr; ++d)
+              buffer.push_back(omega[i][d]);
+          }
       }
+    const auto   received = Utilities::MPI::some_to_some(tria.get_communicator(), send);
+    unsigned int g        = n_local_particles;
+    for (const auto &[rank, buffer] : received)
+      for (unsigned int k = 0; k < buffer.size(); ++g)
+        {
+          for (unsigned int d = 0; d < dim; ++d)
+            x[g][d] = buffer[k++];
+          for (unsigned int d = 0; d < dim; ++d)
+            v[g][d] = buffer[k++];
+          for (unsigned int d = 0; d < nr; ++d)
+            omega[g][d] = buffer[k++];
+        }
   }
 
   template <int dim>

@@ -39,8 +39,7 @@ namespace flotsam
                           dem::DEMSolver<dim>                            &dem,
                           const MeshAdaptationParameters                 &prm)
   {
-    // The handler must hold the current particle state before it is packed.
-    dem.synchronize_handler();
+    dem.prepare_for_mesh_change();
     auto &handler = dem.particle_handler();
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())

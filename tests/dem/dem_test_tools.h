@@ -101,6 +101,22 @@ namespace test
     return std::numeric_limits<unsigned int>::max();
   }
 
+  // Advance by exactly one DEM step and return its length. advance_to()
+  // takes ceil((t_end - time()) / time_step() (1 - 1e-12)) equal sub-steps,
+  // and after ~1e4 steps the rounding of t_end - time() exceeds 1e-12 of a
+  // step, so advance_to(time() + time_step()) would at times take two half
+  // steps: aim slightly short of a full step instead.
+  template <int dim>
+  double
+  step_once(flotsam::dem::DEMSolver<dim> &dem)
+  {
+    const double             t0 = dem.time();
+    const unsigned long long n0 = dem.n_steps();
+    dem.advance_to(t0 + dem.time_step() * (1. - 1e-9));
+    AssertThrow(dem.n_steps() == n0 + 1, dealii::ExcInternalError());
+    return dem.time() - t0;
+  }
+
   // Counts failed checks; main returns it.
   inline unsigned int &
   n_failed()

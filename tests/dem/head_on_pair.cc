@@ -76,10 +76,10 @@ namespace
     c.steps_per_contact = t_c / h;
     c.momentum_error    = 0.;
     double t_start = -1., t_end = -1., o_prev = -1., t_prev = 0.;
-    for (unsigned int s = 1; t_prev < 3e-3 + 2. * t_c; ++s)
+    while (t_prev < 3e-3 + 2. * t_c)
       {
-        const double t = s * h;
-        dem.advance_to(t);
+        test::step_once(dem);
+        const double t = dem.time();
         const unsigned int i1 = test::index_of(dem, 0), i2 = test::index_of(dem, 1);
         const Tensor<1, 2> p =
           m1 * dem.velocities()[i1] + m2 * dem.velocities()[i2];

@@ -75,9 +75,9 @@ namespace
     dem.insert_particles({s});
     const double q0 = -m * r * v_t0;
     double       q_error = 0.;
-    for (unsigned int k = 1; k * h < 2e-3; ++k)
+    while (dem.time() < 2e-3)
       {
-        dem.advance_to(k * h);
+        test::step_once(dem);
         const double q =
           I * dem.angular_velocities()[0][0] - m * r * dem.velocities()[0][0];
         q_error = std::max(q_error, std::abs(q - q0) / std::abs(q0));

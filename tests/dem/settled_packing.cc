@@ -12,11 +12,11 @@
 // Checks:
 //  - no particle lost or removed, all inside the box;
 //  - kinetic energy decays: KE(0.8 s)/max KE < 1e-4;
-//  - global momentum balance of the reported wall forces, every step to
-//    round-off: with velocity Verlet the momentum change over the run is
-//    h sum_k F_k - h/2 (F_0 + F_N) of the total force F = M g - sum_w F_w
-//    (the particle-particle forces cancel pairwise), so
-//      sum_w h sum_k F_w,k - h/2 (F_w,0 + F_w,N) = M g T - (P(T) - P(0));
+//  - global momentum balance of the reported wall forces, to round-off:
+//    with velocity Verlet the momentum changes in a step by
+//    h/2 (F_old + F_new) of the total force F = M g - sum_w F_w (the
+//    particle-particle forces cancel pairwise), so, summed over the run,
+//      sum_w sum_k h/2 (F_w,k-1 + F_w,k) = M g T - (P(T) - P(0));
 //  - friction 0: no tangential force on any wall;
 //  - settled state, averaged over the last 0.1 s: floor force (wall 2,
 //    y component) = total weight within 1 %, the side walls' horizontal
@@ -80,21 +80,25 @@ main(int argc, char **argv)
   test::report("seed classes alternate (used to find particle masses)",
                classes_alternate);
 
-  const double       h        = dem.time_step();
   const double       T        = 0.8, T_average = 0.1;
-  const unsigned int n_steps  = static_cast<unsigned int>(std::round(T / h));
-  const unsigned int n_avg    = static_cast<unsigned int>(std::round(T_average / h));
+  const unsigned int n_steps  = static_cast<unsigned int>(std::round(T / dem.time_step()));
+  const unsigned int n_avg    = static_cast<unsigned int>(std::round(T_average / dem.time_step()));
   const Tensor<1, 2> p0       = momentum();
   Tensor<1, 2>       wall_impulse, floor_average, side_average;
+  // The wall forces of the previous step; zero at the start, as no
+  // particle starts in contact with a wall.
+  std::array<Tensor<1, 2>, DEMSolver<2>::n_walls> previous;
   double             ke_peak = 0., worst_tangential = 0.;
   bool               lost    = false;
-  // F_w at step 0 is zero: no particle starts in contact with a wall.
   for (unsigned int s = 1; s <= n_steps; ++s)
     {
-      dem.advance_to(s * h);
-      const double weight = (s == n_steps) ? 0.5 : 1.;
+      const double h = test::step_once(dem);
       for (unsigned int w = 0; w < DEMSolver<2>::n_walls; ++w)
-        wall_impulse += weight * h * dem.wall_force(w);
+        {
+          // Velocity Verlet: the momentum changes by h/2 (F_old + F_new).
+          wall_impulse += 0.5 * h * (previous[w] + dem.wall_force(w));
+          previous[w] = dem.wall_force(w);
+        }
       ke_peak = std::max(ke_peak, dem.kinetic_energy());
       worst_tangential =
         std::max({worst_tangential, std::abs(dem.wall_force(0)[1]),
@@ -128,7 +132,7 @@ main(int argc, char **argv)
 
   // Momentum balance: wall impulse = M g T - (P(T) - P(0)).
   const Tensor<1, 2> dp    = momentum() - p0;
-  const double       T_run = n_steps * h;
+  const double       T_run = dem.time();
   test::check_bound("|wall impulse - (M g T - momentum change)| / (M g T)",
                     (wall_impulse - (M * g * T_run - dp)).norm() / (W * T_run),
                     1e-10);
@@ -148,8 +152,7 @@ main(int argc, char **argv)
   if (side_dev > 1e-2)
     ++test::n_failed();
   if (argc > 1) // for the developer: the chaotic values
-    std::cout << std::setprecision(16) << "impulse " << wall_impulse << " expected " << (M * g * T_run - dp) << " diff " << wall_impulse - (M * g * T_run - dp) << "\n"
-              << "KE ratio " << ke_ratio << ", floor deviation " << floor_dev
+    std::cout << "KE ratio " << ke_ratio << ", floor deviation " << floor_dev
               << ", side deviation " << side_dev << std::endl;
 
   std::cout << (test::n_failed() == 0 ? "all checks passed" : "SOME CHECKS FAILED")

@@ -101,10 +101,10 @@ namespace
       o_prev[p] = overlap(p, seeds[p].position);
     double t_prev = 0.;
     // Until well past the end of the contacts (travel 2 gap at 1 m/s).
-    for (unsigned int s = 1; t_prev < 2. * 2.4e-3 / 1. + 2. * t_c; ++s)
+    while (t_prev < 2. * 2.4e-3 / 1. + 2. * t_c)
       {
-        const double t = s * h;
-        dem.advance_to(t);
+        test::step_once(dem);
+        const double t = dem.time();
         for (unsigned int p = 0; p < 3; ++p)
           {
             const unsigned int i = test::index_of(dem, p);

@@ -8,6 +8,7 @@
 #include <flotsam/dem/dem_parameters.h>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -122,6 +123,11 @@ namespace flotsam::dem
     // changes, checkpoints). Cheap to call twice.
     void
     synchronize_handler();
+    // Before the mesh changes: the handler gets the current state with every
+    // particle in the cell that contains it (the arrays run ahead of the
+    // handler's cell association between re-sorts).
+    void
+    prepare_for_mesh_change();
     // After the mesh changed (and the handler was unpacked).
     void
     reinit_after_mesh_change();
@@ -227,6 +233,8 @@ namespace flotsam::dem
     void
     load_arrays_from_handler();
     void
+    exchange_ghosts();
+    void
     update_ghosts();
     void
     step(double h);
@@ -281,6 +289,12 @@ namespace flotsam::dem
     double skin = 0., max_radius = 0.;
     // For each active cell index: cells whose particles can touch it.
     std::vector<std::vector<unsigned int>> cell_neighbourhood;
+    // Owner rank of each active cell (ghost cells: the neighbour's rank).
+    std::vector<unsigned int> cell_owner;
+    // Ghosts: copies of other ranks' particles within contact range of ours,
+    // exchanged at each rebuild and refreshed every step in the same order.
+    std::map<unsigned int, std::vector<unsigned int>> ghost_send_list;
+    std::vector<unsigned int>                         ghost_cell;
   };
 } // namespace flotsam::dem
 
