@@ -80,7 +80,17 @@ namespace flotsam
     if (print_parameters)
       {
         if (root)
-          prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
+          {
+            // Defaults with documentation (a valid parameter file), then the
+            // allowed values of every entry.
+            using PH = dealii::ParameterHandler;
+            prm.print_parameters(std::cout,
+                                 PH::OutputStyle(PH::PRM | PH::KeepDeclarationOrder));
+            std::cout << "\n# Allowed values\n";
+            prm.print_parameters(std::cout,
+                                 PH::OutputStyle(PH::Description |
+                                                 PH::KeepDeclarationOrder));
+          }
         return 0;
       }
     if (filename.empty())

@@ -185,7 +185,7 @@ namespace flotsam
     std::ostringstream line;
     line << "t = " << std::setprecision(4) << std::fixed << time << " s"
          << "  step " << step_number << "  dt = " << std::scientific
-         << std::setprecision(2) << last_dt << " s  dt_dem = " << dem->time_step()
+         << std::setprecision(2) << last_dt << " s  DEM steps " << dem->n_steps() << " of " << dem->time_step()
          << " s  wall " << std::fixed << std::setprecision(1) << elapsed
          << " s  left ~" << left << " s  (" << Utilities::MPI::n_mpi_processes(comm)
          << " MPI rank(s))";
@@ -238,6 +238,8 @@ namespace flotsam
         report_progress(false);
       }
 
+    if (prm.control.progress_interval_wall > 0.)
+      report_progress(true);
     layers->write(prm.control.output_directory + "/layers.csv", comm);
     print_summary();
   }

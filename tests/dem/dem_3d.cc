@@ -16,6 +16,8 @@
 //     about the contact point Q = I omega - m r (n x v), n = (0, 0, -1),
 //     conserved to round-off.
 //  4. Random insertion in 3D: counts, no overlaps, inside the layer.
+// Particles are placed off the cell faces: with deal.II 9.4 a particle
+// exactly on a face can be dropped by the re-sort into cells.
 
 #include <flotsam/dem/dem_solver.h>
 #include <flotsam/dem/particle_insertion.h>
@@ -87,7 +89,8 @@ main(int argc, char **argv)
       {
         const double sign = (wpos[w] == 0.) ? -1. : 1.;
         const double gap  = 2e-3 + w / 5. * h * 1.;
-        Point<3>     p(0.05, 0.025, 0.1);
+        // (Not on a cell face: see the note at the top.)
+        Point<3>     p(0.0513, 0.0237, 0.1013);
         // Keep the others apart: spread along a direction other than dir.
         p[dir[w] == 2 ? 0 : 2] += (w - 2.) * 0.012;
         p[dir[w]]                 = wpos[w] - sign * (r + gap);

@@ -58,7 +58,7 @@ namespace
     Tensor<1, 2> u;
     u[0] = 0.6;
     u[1] = 0.8;
-    const Point<2>               centre(0.05, 0.1);
+    const Point<2>               centre(0.0513, 0.1013);
     std::vector<ParticleSeed<2>> seeds(2);
     // Gap 1 mm + phase steps of travel at the relative speed 1 m/s.
     seeds[0].position      = centre - (r + 0.5e-3) * u;

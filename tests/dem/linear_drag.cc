@@ -76,7 +76,7 @@ main(int argc, char **argv)
   drag.u[0]    = 0.05;
   dem.set_fluid_force_model(&drag);
 
-  const Point<2> x0(0.03, 0.15), x1(0.06, 0.1);
+  const Point<2> x0(0.0313, 0.1513), x1(0.0613, 0.1013);
   dem.insert_particles({{x0, {}, {}, 0}, {x1, {}, {}, 1}});
   const double h   = dem.time_step();
   const double v_t = 9.81 * tau;

@@ -74,9 +74,9 @@ namespace
     seeds[0].position    = Point<2>(0.03, r + gap[0]);
     seeds[0].velocity[0] = 0.3;
     seeds[0].velocity[1] = -1.;
-    seeds[1].position    = Point<2>(r + gap[1], 0.1);
+    seeds[1].position    = Point<2>(r + gap[1], 0.1113);
     seeds[1].velocity[0] = -1.;
-    seeds[2].position    = Point<2>(width - r - gap[2], 0.15);
+    seeds[2].position    = Point<2>(width - r - gap[2], 0.1613);
     seeds[2].velocity[0] = 1.;
     for (auto &s : seeds)
       s.density_class = 0;
