@@ -102,7 +102,7 @@ namespace flotsam::dem
     , gravity(gravity)
     , n_ranks(Utilities::MPI::n_mpi_processes(tria.get_communicator()))
     , handler(std::make_unique<Particles::ParticleHandler<dim, dim>>(
-        tria, mapping, property::n_properties))
+        tria, mapping, property::n_properties_with_history<dim>))
   {
     max_radius = 0.5 * prm.diameter;
     skin       = prm.verlet_skin * prm.diameter;
@@ -266,7 +266,7 @@ namespace flotsam::dem
     synchronize_handler();
     GridTools::Cache<dim, dim> cache(tria, mapping);
     const types::particle_index first_id = handler->get_next_free_particle_index();
-    std::vector<double> props(property::n_properties, 0.);
+    std::vector<double> props(property::n_properties_with_history<dim>, 0.);
     typename Triangulation<dim>::active_cell_iterator hint;
     unsigned int                                      n_inserted = 0;
     for (unsigned int k = 0; k < seeds.size(); ++k)
@@ -302,6 +302,8 @@ namespace flotsam::dem
         const double m = class_mass[s.density_class];
         for (unsigned int d = 0; d < dim; ++d)
           props[property::force_x + d] = m * gravity[d];
+        for (unsigned int c = 0; c < property::contact_history_slots<dim>; ++c)
+          props[property::n_properties + c * (1 + dim)] = -1.;
         handler->insert_particle(s.position, found.second, first_id + k,
                                  found.first,
                                  ArrayView<const double>(props.data(), props.size()));
@@ -392,6 +394,34 @@ namespace flotsam::dem
             props[property::angular_velocity_z + 1 - nr + d] = omega[i][d];
             props[property::torque_z + 1 - nr + d]           = torque[i][d];
           }
+
+        // Contact history: the active contacts, largest elongation first if
+        // they do not all fit.
+        std::vector<unsigned int> active;
+        for (unsigned int k = neighbour_begin[i]; k < neighbour_begin[i + 1]; ++k)
+          if (neighbour_elongation[k].norm_square() > 0.)
+            active.push_back(k);
+        constexpr unsigned int slots = property::contact_history_slots<dim>;
+        if (active.size() > slots)
+          {
+            std::sort(active.begin(), active.end(), [&](const unsigned a, const unsigned b) {
+              return neighbour_elongation[a].norm_square() >
+                     neighbour_elongation[b].norm_square();
+            });
+            history_overflow_count += active.size() - slots;
+            active.resize(slots);
+          }
+        for (unsigned int c = 0; c < slots; ++c)
+          {
+            double *slot = &props[property::n_properties + c * (1 + dim)];
+            slot[0]      = c < active.size() ? id[neighbour[active[c]]] : -1.;
+            for (unsigned int d = 0; d < dim; ++d)
+              slot[1 + d] = c < active.size() ? neighbour_elongation[active[c]][d] : 0.;
+          }
+        for (unsigned int w = 0; w < n_walls; ++w)
+          for (unsigned int d = 0; d < dim; ++d)
+            props[property::wall_history_begin<dim> + w * dim + d] =
+              wall_elongation[i][w][d];
       }
     handler_in_sync = true;
   }
@@ -444,18 +474,6 @@ namespace flotsam::dem
   void
   DEMSolver<dim>::rebuild_neighbour_lists()
   {
-    // Keep the tangential spring history of the contacts that persist.
-    std::map<std::pair<unsigned long long, unsigned long long>, Tensor<1, dim>>
-      old_elongation;
-    std::map<unsigned long long, std::array<Tensor<1, dim>, n_walls>> old_wall;
-    for (unsigned int i = 0; i < n_local_particles; ++i)
-      {
-        for (unsigned int k = neighbour_begin[i]; k < neighbour_begin[i + 1]; ++k)
-          if (neighbour_elongation[k].norm_square() > 0.)
-            old_elongation[{id[i], id[neighbour[k]]}] = neighbour_elongation[k];
-        old_wall[id[i]] = wall_elongation[i];
-      }
-
     synchronize_handler();
     handle_particles_outside_domain();
     handler->sort_particles_into_subdomains_and_cells();
@@ -477,9 +495,27 @@ namespace flotsam::dem
     wall_elongation.assign(n_local_particles, {});
     std::vector<unsigned int> candidates;
     unsigned int              i = 0;
+    std::vector<std::pair<unsigned long long, Tensor<1, dim>>> history;
     for (auto p = handler->begin(); p != handler->end(); ++p, ++i)
       {
         const unsigned int c = p->get_surrounding_cell()->active_cell_index();
+        // The history of the contacts that persist, carried in the properties.
+        const auto props = p->get_properties();
+        history.clear();
+        for (unsigned int s = 0; s < property::contact_history_slots<dim>; ++s)
+          {
+            const double *slot = &props[property::n_properties + s * (1 + dim)];
+            if (slot[0] < 0.)
+              continue;
+            Tensor<1, dim> xi;
+            for (unsigned int d = 0; d < dim; ++d)
+              xi[d] = slot[1 + d];
+            history.emplace_back(static_cast<unsigned long long>(slot[0]), xi);
+          }
+        for (unsigned int w = 0; w < n_walls; ++w)
+          for (unsigned int d = 0; d < dim; ++d)
+            wall_elongation[i][w][d] =
+              props[property::wall_history_begin<dim> + w * dim + d];
         candidates.clear();
         const auto add_from = [&](const unsigned int cell_index) {
           for (const unsigned int j : in_cell[cell_index])
@@ -500,14 +536,12 @@ namespace flotsam::dem
         for (const unsigned int j : candidates)
           {
             neighbour.push_back(j);
-            const auto old = old_elongation.find({id[i], id[j]});
-            neighbour_elongation.push_back(
-              old == old_elongation.end() ? Tensor<1, dim>() : old->second);
+            const auto old = std::find_if(history.begin(), history.end(),
+                                          [&](const auto &h) { return h.first == id[j]; });
+            neighbour_elongation.push_back(old == history.end() ? Tensor<1, dim>() :
+                                                                  old->second);
           }
         neighbour_begin[i + 1] = neighbour.size();
-        const auto w = old_wall.find(id[i]);
-        if (w != old_wall.end())
-          wall_elongation[i] = w->second;
       }
     x_at_build.assign(x.begin(), x.begin() + n_local_particles);
     ++build_count;
@@ -526,8 +560,8 @@ namespace flotsam::dem
   void
   DEMSolver<dim>::reinit_after_mesh_change()
   {
-    // prepare_for_mesh_change() synchronized the handler; the arrays still
-    // hold the same state (in the old order), with the contact history.
+    // prepare_for_mesh_change() wrote the state, contact history included,
+    // into the handler, which carried it through the mesh change.
     AssertThrow(handler_in_sync, ExcInternalError());
     build_cell_neighbourhoods();
     rebuild_neighbour_lists();
@@ -773,6 +807,13 @@ namespace flotsam::dem
   DEMSolver<dim>::n_particles() const
   {
     return handler->n_global_particles();
+  }
+
+  template <int dim>
+  unsigned int
+  DEMSolver<dim>::n_history_overflows() const
+  {
+    return Utilities::MPI::sum(history_overflow_count, tria.get_communicator());
   }
 
   template <int dim>

@@ -47,9 +47,9 @@ namespace
     p.insertion_volume_fraction = 0.3;
     p.verlet_skin               = 0.1;
     p.allow_removal             = false;
-    // No friction: the tangential spring history does not yet migrate with
-    // a particle to another rank (doc/theory/dem.md).
-    p.contact_law = {1e5, 1e5 * 2. / 7., 0.9, 0.5, 0.};
+    // With friction, so that the tangential spring history matters: it must
+    // survive the mesh changes and migration to the other rank.
+    p.contact_law = {1e5, 1e5 * 2. / 7., 0.9, 0.5, 0.3};
     return p;
   }
 

@@ -188,6 +188,10 @@ namespace flotsam::dem
     Tensor<1, dim>
     wall_force(unsigned int w) const;
     static constexpr unsigned int n_walls = 2 * dim - 1;
+    // Contacts whose history did not fit the property slots (oldest
+    // dropped); collective.
+    unsigned int
+    n_history_overflows() const;
 
     // Locally owned particles in the array order, for tests and output.
     const std::vector<Point<dim>> &
@@ -260,6 +264,7 @@ namespace flotsam::dem
     unsigned long long step_count      = 0;
     unsigned int       build_count     = 0;
     unsigned int       removed_count   = 0;
+    unsigned int       history_overflow_count = 0;
     bool               handler_in_sync = true;
 
     // Per class (pair) damping coefficients eta_n.

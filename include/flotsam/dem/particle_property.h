@@ -28,6 +28,22 @@ namespace flotsam::dem
       torque_z,
       n_properties
     };
+
+    // After these slots each particle carries its contact history, so that
+    // it survives re-sorting, mesh changes, migration to another rank and
+    // checkpoints: for up to contact_history_slots<dim> contacts a partner id
+    // (-1: free) and the tangential spring elongation, then the elongation
+    // of each wall contact.
+    template <int dim>
+    constexpr unsigned int contact_history_slots = (dim == 2) ? 8 : 16;
+    template <int dim>
+    constexpr unsigned int n_walls = 2 * dim - 1;
+    template <int dim>
+    constexpr unsigned int wall_history_begin =
+      n_properties + contact_history_slots<dim> * (1 + dim);
+    template <int dim>
+    constexpr unsigned int n_properties_with_history =
+      wall_history_begin<dim> + n_walls<dim> * dim;
   } // namespace property
 } // namespace flotsam::dem
 
