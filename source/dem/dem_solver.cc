@@ -186,7 +186,8 @@ namespace flotsam::dem
   void
   DEMSolver<dim>::set_fluid_force_model(FluidForceModel<dim> *model)
   {
-    fluid_model = model;
+    fluid_model        = model;
+    fluid_forces_stale = force_lacks_fluid_part = true;
   }
 
   // Cells whose particles may touch those of a given cell: all cells within
@@ -312,6 +313,7 @@ namespace flotsam::dem
     if (Utilities::MPI::sum(n_inserted, tria.get_communicator()) != seeds.size())
       throw InputError("particles", "a particle position lies outside the mesh");
     rebuild_neighbour_lists();
+    fluid_forces_stale = force_lacks_fluid_part = true;
   }
 
   // Particles outside the box (only the open top can be crossed
@@ -476,7 +478,7 @@ namespace flotsam::dem
   {
     synchronize_handler();
     handle_particles_outside_domain();
-    handler->sort_particles_into_subdomains_and_cells();
+    sort_into_cells();
     load_arrays_from_handler();
     exchange_ghosts();
 
@@ -553,7 +555,24 @@ namespace flotsam::dem
   {
     synchronize_handler();
     handle_particles_outside_domain();
+    sort_into_cells();
+  }
+
+  // deal.II 9.4 can drop a particle whose reference coordinates round to just
+  // outside every cell (e.g. exactly on a face): never silently.
+  template <int dim>
+  void
+  DEMSolver<dim>::sort_into_cells()
+  {
+    const auto before = Utilities::MPI::sum<unsigned long long>(
+      handler->n_locally_owned_particles(), tria.get_communicator());
     handler->sort_particles_into_subdomains_and_cells();
+    const auto after = handler->n_global_particles();
+    if (after != before)
+      throw RunError(std::to_string(before - after) +
+                     " particle(s) could not be located in any cell at t = " +
+                     std::to_string(current_time) +
+                     " s (on a cell face, within round-off of the mesh)");
   }
 
   template <int dim>
@@ -565,6 +584,7 @@ namespace flotsam::dem
     AssertThrow(handler_in_sync, ExcInternalError());
     build_cell_neighbourhoods();
     rebuild_neighbour_lists();
+    fluid_forces_stale = true;
   }
 
   // Each local particle goes to every rank owning a cell within contact
@@ -682,12 +702,7 @@ namespace flotsam::dem
     const auto        &law = prm.contact_law;
     const unsigned int nc  = prm.n_classes();
     if (fluid_model != nullptr)
-      {
-        fluid_forces.explicit_part.assign(n_local_particles, Tensor<1, dim>());
-        fluid_forces.coefficient.assign(n_local_particles, 0.);
-        fluid_forces.fluid_velocity.assign(n_local_particles, Tensor<1, dim>());
-        fluid_model->evaluate(ParticleState<dim>{x, v, mass, cls}, fluid_forces);
-      }
+      evaluate_fluid_forces();
     for (auto &f : wall_force_local)
       f = Tensor<1, dim>();
 
@@ -743,6 +758,16 @@ namespace flotsam::dem
       }
   }
 
+  template <int dim>
+  void
+  DEMSolver<dim>::evaluate_fluid_forces()
+  {
+    fluid_forces.explicit_part.assign(n_local_particles, Tensor<1, dim>());
+    fluid_forces.coefficient.assign(n_local_particles, 0.);
+    fluid_forces.fluid_velocity.assign(n_local_particles, Tensor<1, dim>());
+    fluid_model->evaluate(ParticleState<dim>{x, v, mass, cls, id}, fluid_forces);
+  }
+
   // Half a velocity-Verlet kick; the fluid drag coefficient is implicit.
   template <int dim>
   void
@@ -794,9 +819,19 @@ namespace flotsam::dem
     const double span = t_end - current_time;
     if (span <= 0.)
       return;
-    const unsigned long long n =
-      static_cast<unsigned long long>(std::ceil(span / dt_dem * (1. - 1e-12)));
+    // The margin absorbs round-off in span/dt_dem, so that a span of one
+    // DEM step is one step.
+    const unsigned long long n = std::max<unsigned long long>(
+      1, static_cast<unsigned long long>(std::ceil(span / dt_dem - 1e-9)));
     const double h = span / n;
+    if (fluid_model != nullptr && fluid_forces_stale)
+      {
+        evaluate_fluid_forces();
+        if (force_lacks_fluid_part)
+          for (unsigned int i = 0; i < n_local_particles; ++i)
+            force[i] += fluid_forces.explicit_part[i];
+        fluid_forces_stale = force_lacks_fluid_part = false;
+      }
     for (unsigned long long s = 0; s < n; ++s)
       step(h);
     current_time = t_end;

@@ -107,10 +107,14 @@ namespace flotsam::io
     const MPI_Comm comm = tria.get_communicator();
     using namespace dem::property;
 
-    std::vector<std::string> names(n_properties);
+    // deal.II wants a name for every property slot; the contact-history
+    // slots are written too, as plain numbers.
+    const unsigned int       n_slots = n_properties_with_history<dim>;
+    std::vector<std::string> names(n_slots);
+    for (unsigned int k = n_properties; k < n_slots; ++k)
+      names[k] = "contact_history_" + std::to_string(k - n_properties);
     std::vector<DataComponentInterpretation::DataComponentInterpretation>
-      interpretation(n_properties,
-                     DataComponentInterpretation::component_is_scalar);
+      interpretation(n_slots, DataComponentInterpretation::component_is_scalar);
     names[diameter]      = "diameter";
     names[density]       = "density";
     names[density_class] = "density_class";

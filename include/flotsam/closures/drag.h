@@ -24,7 +24,7 @@ namespace flotsam::closures
   {
     // Reference setting (M8): Ergun for eps_g <= 0.8, Wen-Yu above.
     sharp,
-    // Huilin & Gidaspow (2003), Chem. Eng. Sci. 58:1197, their Eq. (T1-12):
+    // Lu Huilin & Gidaspow (2003) (the blend of MFIX's GIDASPOW_BLEND):
     //   phi = 1/2 + atan(262.5 (eps_s - 0.2)) / pi,   eps_s = 1 - eps_g,
     //   beta = (1 - phi) beta_WenYu + phi beta_Ergun,
     // (262.5 = 150 * 1.75). Smooth (C-infinity) in eps_g; phi = 1/2 at

@@ -62,6 +62,7 @@ namespace flotsam::dem
     const std::vector<Tensor<1, dim>> &velocity;
     const std::vector<double>         &mass;
     const std::vector<unsigned int>   &density_class;
+    const std::vector<unsigned long long> &id;
   };
 
   // Per-particle fluid force, split for semi-implicit integration: the
@@ -233,6 +234,8 @@ namespace flotsam::dem
     void
     rebuild_neighbour_lists();
     void
+    sort_into_cells();
+    void
     handle_particles_outside_domain();
     void
     load_arrays_from_handler();
@@ -244,6 +247,8 @@ namespace flotsam::dem
     step(double h);
     void
     compute_forces(double h);
+    void
+    evaluate_fluid_forces();
     void
     kick(double h);
 
@@ -266,6 +271,11 @@ namespace flotsam::dem
     unsigned int       removed_count   = 0;
     unsigned int       history_overflow_count = 0;
     bool               handler_in_sync = true;
+    // The fluid-force arrays do not match the particle order (after a
+    // re-sort outside step()), and the stored forces lack the fluid's
+    // explicit part (after insertion or a new model).
+    bool               fluid_forces_stale     = false;
+    bool               force_lacks_fluid_part = false;
 
     // Per class (pair) damping coefficients eta_n.
     std::vector<double> eta_pair, eta_wall, class_mass, class_inertia;
