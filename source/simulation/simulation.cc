@@ -59,10 +59,11 @@ namespace flotsam
       prm.control.template gravity<dim>(), prm.control.dem_steps_per_collision);
     dem->insert_random_particles();
 
-    pcout << "flotsam: " << dim << "D bed " << prm.geometry.width << " m x "
-          << prm.geometry.height << " m"
-          << (dim == 3 ? " x " + std::to_string(prm.geometry.depth) + " m" : "")
-          << ", " << tria.n_global_active_cells() << " cells\n"
+    pcout << "flotsam: " << dim << "D bed " << prm.geometry.width << " m x ";
+    if (dim == 3)
+      pcout << prm.geometry.depth << " m x ";
+    pcout << prm.geometry.height << " m (x, " << (dim == 3 ? "y, z" : "y")
+          << "), " << tria.n_global_active_cells() << " cells\n"
           << "flotsam: " << dem->n_particles() << " particles of "
           << prm.particles.diameter << " m in " << prm.particles.n_classes()
           << " density classes; smallest collision time "
