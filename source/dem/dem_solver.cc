@@ -87,6 +87,41 @@ namespace flotsam::dem
     }
   } // namespace
 
+  namespace
+  {
+    // The motion of one particle as it travels to a ghost copy.
+  template <int dim>
+  void
+  pack_motion(const Point<dim>          &x,
+              const Tensor<1, dim>      &v,
+              const RotationVector<dim> &w,
+              std::vector<double>       &buffer)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      buffer.push_back(x[d]);
+    for (unsigned int d = 0; d < dim; ++d)
+      buffer.push_back(v[d]);
+    for (unsigned int d = 0; d < RotationVector<dim>::dimension; ++d)
+      buffer.push_back(w[d]);
+  }
+
+  template <int dim>
+  const double *
+  unpack_motion(const double        *b,
+                Point<dim>          &x,
+                Tensor<1, dim>      &v,
+                RotationVector<dim> &w)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      x[d] = *b++;
+    for (unsigned int d = 0; d < dim; ++d)
+      v[d] = *b++;
+    for (unsigned int d = 0; d < RotationVector<dim>::dimension; ++d)
+      w[d] = *b++;
+    return b;
+  }
+  } // namespace
+
   template <int dim>
   DEMSolver<dim>::DEMSolver(
     const parallel::distributed::Triangulation<dim, dim> &tria,
@@ -551,6 +586,14 @@ namespace flotsam::dem
 
   template <int dim>
   void
+  DEMSolver<dim>::update_cell_association()
+  {
+    rebuild_neighbour_lists();
+    fluid_forces_stale = true;
+  }
+
+  template <int dim>
+  void
   DEMSolver<dim>::prepare_for_mesh_change()
   {
     synchronize_handler();
@@ -620,12 +663,7 @@ namespace flotsam::dem
             buffer.insert(buffer.end(), cell_id.begin(), cell_id.end());
             buffer.push_back(cls[i]);
             buffer.push_back(radius[i]);
-            for (unsigned int d = 0; d < dim; ++d)
-              buffer.push_back(x[i][d]);
-            for (unsigned int d = 0; d < dim; ++d)
-              buffer.push_back(v[i][d]);
-            for (unsigned int d = 0; d < nr; ++d)
-              buffer.push_back(omega[i][d]);
+            pack_motion<dim>(x[i], v[i], omega[i], buffer);
           }
       }
     const auto received = Utilities::MPI::some_to_some(tria.get_communicator(), send);
@@ -645,13 +683,7 @@ namespace flotsam::dem
           Point<dim>          xi;
           Tensor<1, dim>      vi;
           RotationVector<dim> wi;
-          for (unsigned int d = 0; d < dim; ++d)
-            {
-              xi[d] = b[7 + d];
-              vi[d] = b[7 + dim + d];
-            }
-          for (unsigned int d = 0; d < nr; ++d)
-            wi[d] = b[7 + 2 * dim + d];
+          unpack_motion<dim>(b + 7, xi, vi, wi);
           x.push_back(xi);
           v.push_back(vi);
           omega.push_back(wi);
@@ -672,27 +704,13 @@ namespace flotsam::dem
         auto &buffer = send[rank];
         buffer.reserve(particles.size() * (2 * dim + nr));
         for (const unsigned int i : particles)
-          {
-            for (unsigned int d = 0; d < dim; ++d)
-              buffer.push_back(x[i][d]);
-            for (unsigned int d = 0; d < dim; ++d)
-              buffer.push_back(v[i][d]);
-            for (unsigned int d = 0; d < nr; ++d)
-              buffer.push_back(omega[i][d]);
-          }
+          pack_motion<dim>(x[i], v[i], omega[i], buffer);
       }
     const auto   received = Utilities::MPI::some_to_some(tria.get_communicator(), send);
     unsigned int g        = n_local_particles;
     for (const auto &[rank, buffer] : received)
-      for (unsigned int k = 0; k < buffer.size(); ++g)
-        {
-          for (unsigned int d = 0; d < dim; ++d)
-            x[g][d] = buffer[k++];
-          for (unsigned int d = 0; d < dim; ++d)
-            v[g][d] = buffer[k++];
-          for (unsigned int d = 0; d < nr; ++d)
-            omega[g][d] = buffer[k++];
-        }
+      for (const double *b = buffer.data(); b < buffer.data() + buffer.size(); ++g)
+        b = unpack_motion<dim>(b, x[g], v[g], omega[g]);
   }
 
   template <int dim>

@@ -166,7 +166,7 @@ namespace flotsam
   Simulation<dim>::write_snapshot()
   {
     TimerOutput::Scope t(timer, "output");
-    dem->synchronize_handler();
+    dem->update_cell_association();
     snapshots->write(time, tria, dem->particle_handler());
     ++n_snapshots;
   }

@@ -120,10 +120,15 @@ namespace flotsam::dem
     void
     advance_to(double t_end);
 
-    // Write the array state back into the ParticleHandler (for output, mesh
-    // changes, checkpoints). Cheap to call twice.
+    // Write the array state back into the ParticleHandler. Cheap to call
+    // twice.
     void
     synchronize_handler();
+    // The same, and every particle filed under the cell that contains it now
+    // (between re-sorts the arrays run ahead of the handler's cells); for
+    // output of per-cell fields.
+    void
+    update_cell_association();
     // Before the mesh changes: the handler gets the current state with every
     // particle in the cell that contains it (the arrays run ahead of the
     // handler's cell association between re-sorts).
