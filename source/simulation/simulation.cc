@@ -242,6 +242,10 @@ namespace flotsam
     if (prm.control.progress_interval_wall > 0.)
       report_progress(true);
     layers->write(prm.control.output_directory + "/layers.csv", comm);
+    // The summary comes last on screen, after the timings.
+    if (prm.control.timer_summary)
+      timer.print_summary();
+    timer.disable_output();
     print_summary();
   }
 
