@@ -72,7 +72,7 @@ main()
   check_true("  Re <= 1000", Re5 <= 1000.);
   // beta = 0.75*Cd*0.03*0.95*1.205*1.0*0.95**-2.65/0.01 = 1.5198363684810279,
   // D = beta/0.03
-  const double D5 = cl::particle_gas_drag_coefficient(0.95, 1.0, 0.01, gas);
+  const double D5 = cl::gidaspow_drag_per_solid_volume(0.95, 1.0, 0.01, gas);
   check("D_gp (Re 636)", D5, 50.66121228270093, tol);
   check("D_gp * eps_p vs beta_gp (Re 636)", D5 * 0.03, 1.5198363684810279,
         tol);
@@ -81,7 +81,7 @@ main()
   const double Re4 = cl::particle_reynolds_number(0.95, 2.0, 0.01, gas);
   check("Re (eps_g 0.95, w 2, d 10mm)", Re4, 1271.9444444444443, tol);
   check_true("  Re > 1000", Re4 > 1000.);
-  const double D4 = cl::particle_gas_drag_coefficient(0.95, 2.0, 0.01, gas);
+  const double D4 = cl::gidaspow_drag_per_solid_volume(0.95, 2.0, 0.01, gas);
   check("D_gp (Re 1272)", D4, 86.55397819654229, tol);
   check("D_gp * eps_p vs beta_gp (Re 1272)", D4 * 0.03, 2.5966193458962685,
         tol);
@@ -90,7 +90,7 @@ main()
   for (const auto &[eps_p, label] :
        {std::pair<double, const char *>{1e-12, "1e-12"}, {0.05, "0.05"}})
     {
-      const double D = cl::particle_gas_drag_coefficient(0.6, 0.4, 5e-3, gas);
+      const double D = cl::gidaspow_drag_per_solid_volume(0.6, 0.4, 5e-3, gas);
       check(std::string("D_gp (eps_g 0.6, d 5mm, eps_p ") + label + ")",
             D, 240.70000000000002, tol);
       // beta_gp written with its eps_p factors, then compared with eps_p D:

@@ -137,17 +137,6 @@ namespace flotsam::closures
     return eps_s * gidaspow_drag_per_solid_volume(eps_g, slip, d, gas, mode);
   }
 
-  // Particle drag coefficient D_gp = beta_gp / eps_p of M12 [kg/(m^3 s)].
-  inline double
-  particle_gas_drag_coefficient(const double         eps_g,
-                                const double         slip,
-                                const double         d_i,
-                                const GasProperties &gas,
-                                const DragSwitch     mode = DragSwitch::sharp)
-  {
-    return gidaspow_drag_per_solid_volume(eps_g, slip, d_i, gas, mode);
-  }
-
   // Lebowitz (1964) radial distribution function at contact of a binary
   // hard-sphere mixture (medium m, particle class p), as used by MFIX
   // (Syamlal, Rogers & O'Brien 1993) [-]:
