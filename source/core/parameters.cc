@@ -7,6 +7,7 @@ namespace flotsam
   {
     SimulationControl::declare_parameters(prm);
     BedGeometry::declare_parameters(prm);
+    continuum::TwoFluidParameters::declare_parameters(prm);
     dem::DEMParameters::declare_parameters(prm);
     MeshAdaptationParameters::declare_parameters(prm);
     diagnostics::LayerParameters::declare_parameters(prm);
@@ -17,6 +18,7 @@ namespace flotsam
   {
     control.parse_parameters(prm);
     geometry.parse_parameters(prm, control.dimension);
+    fluid.parse_parameters(prm);
     particles.parse_parameters(prm);
     adaptation.parse_parameters(prm);
     layers.parse_parameters(prm);

@@ -37,9 +37,10 @@ namespace flotsam::io
   SnapshotWriter<dim>::write(
     const double                                          time,
     const parallel::distributed::Triangulation<dim, dim> &tria,
-    const Particles::ParticleHandler<dim, dim>           &particles)
+    const Particles::ParticleHandler<dim, dim>           &particles,
+    const FieldHook                                      &add_fields)
   {
-    write_fields(time, tria, particles);
+    write_fields(time, tria, particles, add_fields);
     write_particles(time, tria, particles);
     ++counter;
   }
@@ -49,7 +50,8 @@ namespace flotsam::io
   SnapshotWriter<dim>::write_fields(
     const double                                          time,
     const parallel::distributed::Triangulation<dim, dim> &tria,
-    const Particles::ParticleHandler<dim, dim>           &particles)
+    const Particles::ParticleHandler<dim, dim>           &particles,
+    const FieldHook                                      &add_fields)
   {
     const MPI_Comm comm = tria.get_communicator();
     // Cell-wise particle count and volume fraction (particle volume per cell
@@ -76,6 +78,8 @@ namespace flotsam::io
     data_out.add_data_vector(count, "particles_per_cell", DataOut<dim>::type_cell_data);
     data_out.add_data_vector(eps_p, "eps_p_cellwise", DataOut<dim>::type_cell_data);
     data_out.add_data_vector(rank, "mpi_rank", DataOut<dim>::type_cell_data);
+    if (add_fields)
+      add_fields(data_out);
     data_out.build_patches();
 
     const std::string vtu = data_out.write_vtu_with_pvtu_record(

@@ -3,7 +3,10 @@
 
 #include <deal.II/particles/particle_handler.h>
 
+#include <deal.II/numerics/data_out.h>
+
 #include <flotsam/core/input_error.h>
+#include <flotsam/simulation/mesh_adaptation.h>
 #include <flotsam/simulation/simulation.h>
 
 #include <chrono>
@@ -58,6 +61,14 @@ namespace flotsam
       tria, mapping, prm.geometry, prm.particles,
       prm.control.template gravity<dim>(), prm.control.dem_steps_per_collision);
     dem->insert_random_particles();
+    if (prm.fluid.enabled)
+      {
+        continuum = std::make_unique<continuum::TwoFluidSolver<dim>>(
+          tria, mapping, prm.fluid, prm.geometry,
+          prm.control.template gravity<dim>(), timer);
+        continuum->setup();
+      }
+    proposed_dt = prm.control.initial_time_step;
 
     pcout << "flotsam: " << dim << "D bed " << prm.geometry.width << " m x ";
     if (dim == 3)
@@ -69,6 +80,12 @@ namespace flotsam
           << " density classes; smallest collision time "
           << dem->smallest_collision_time() << " s, DEM step "
           << dem->time_step() << " s" << std::endl;
+    if (continuum)
+      pcout << "flotsam: two-fluid continuum on "
+            << continuum->scalar_dof_handler().n_dofs() << " nodes; static bed "
+            << prm.fluid.static_bed_height << " m at eps_m = "
+            << prm.fluid.initial_volume_fraction << ", inlet "
+            << prm.fluid.inlet_superficial_velocity << " m/s" << std::endl;
   }
 
   template <int dim>
@@ -97,14 +114,21 @@ namespace flotsam
       timeseries = std::make_unique<io::CSVWriter>(
         (dir / "timeseries.csv").string(),
         diagnostics::timeseries_columns(prm.particles.densities));
+    if (continuum && Utilities::MPI::this_mpi_process(comm) == 0)
+      step_log = std::make_unique<io::CSVWriter>(
+        (dir / "continuum_steps.csv").string(),
+        std::vector<std::string>{"time", "dt", "nonlinear_iterations",
+                                 "linear_iterations", "rejected_attempts",
+                                 "clipped_mass_fraction"});
     snapshots = std::make_unique<io::SnapshotWriter<dim>>(
       dir.string(), prm.particles.slab_thickness);
     layers = std::make_unique<diagnostics::LayerStatistics<dim>>(prm.layers,
                                                                  prm.particles);
   }
 
-  // The outer (continuum) step. Without the continuum it only bounds the
-  // span of a DEM sub-cycle; it lands on the next event.
+  // The outer (continuum) step: the proposal of the last step, bounded by
+  // the CFL limit of both phases, landing on the next event. Without the
+  // continuum it only bounds the span of a DEM sub-cycle.
   template <int dim>
   double
   Simulation<dim>::next_time_step() const
@@ -115,7 +139,56 @@ namespace flotsam
     if (prm.control.output_interval > 0.)
       next_event =
         std::min(next_event, event_time(n_snapshots, prm.control.output_interval));
-    return std::min(prm.control.maximum_time_step, next_event - time);
+    double dt = prm.control.maximum_time_step;
+    if (continuum)
+      dt = std::min({dt, proposed_dt, continuum->stable_time_step(prm.control.cfl)});
+    return std::min(dt, next_event - time);
+  }
+
+  // NUMERICS.md steps 3-7; a rejected step is retried with half the step.
+  // Returns the step taken.
+  template <int dim>
+  double
+  Simulation<dim>::advance_continuum(double dt)
+  {
+    if (!continuum)
+      return dt;
+    TimerOutput::Scope t(timer, "continuum");
+    unsigned int rejected = 0;
+    while (true)
+      {
+        const auto report = continuum->advance(dt);
+        if (report.accepted)
+          {
+            last_nonlinear_iterations = report.nonlinear_iterations;
+            last_linear_iterations    = report.linear_iterations;
+            // Grow while the outer iterations converge easily.
+            const double growth =
+              report.nonlinear_iterations <= prm.fluid.max_nonlinear_iterations / 2 ? 1.2 : 1.;
+            proposed_dt = std::min(prm.control.maximum_time_step,
+                                   std::max(proposed_dt, dt) * growth);
+            if (rejected > 0)
+              proposed_dt = dt;
+            n_rejected_steps += rejected;
+            if (step_log)
+              step_log->write_row({{"time", time + dt},
+                                   {"dt", dt},
+                                   {"nonlinear_iterations", double(report.nonlinear_iterations)},
+                                   {"linear_iterations", double(report.linear_iterations)},
+                                   {"rejected_attempts", double(rejected)},
+                                   {"clipped_mass_fraction", report.clipped_mass_fraction}});
+            return dt;
+          }
+        ++rejected;
+        dt *= 0.5;
+        if (dt < prm.control.minimum_time_step)
+          throw RunError("the continuum step failed at t = " +
+                         std::to_string(time) + " s even with dt = " +
+                         std::to_string(2 * dt) + " s: " + report.failure);
+        pcout << "flotsam: step rejected at t = " << time << " s ("
+              << report.failure << "); retrying with dt = " << dt << " s"
+              << std::endl;
+      }
   }
 
   template <int dim>
@@ -133,7 +206,7 @@ namespace flotsam
     if (!prm.adaptation.enabled || step_number % prm.adaptation.interval != 0)
       return;
     TimerOutput::Scope t(timer, "mesh adaptation");
-    refine_around_particles(tria, *dem, prm.adaptation);
+    adapt_mesh(tria, *dem, continuum.get(), prm.adaptation);
   }
 
   template <int dim>
@@ -144,6 +217,17 @@ namespace flotsam
     auto row    = diagnostics::particle_timeseries_values(*dem);
     row["time"] = time;
     row["dt"]   = last_dt;
+    if (continuum)
+      {
+        const auto d             = continuum->diagnostics();
+        row["p_bottom_centre"]   = d.p_bottom_centre;
+        row["pressure_drop"]     = d.pressure_drop;
+        row["medium_mass"]       = d.medium_mass;
+        row["mean_speed_medium"] = d.mean_speed_medium;
+        row["bed_height"]        = d.bed_height;
+        row["eps_m_min"]         = d.eps_m_min;
+        row["eps_m_max"]         = d.eps_m_max;
+      }
     if (timeseries)
       timeseries->write_row(row);
     if (prm.control.echo_timeseries)
@@ -155,6 +239,10 @@ namespace flotsam
           line << " mean_height_" << diagnostics::class_suffix(rho) << ' '
                << row["mean_height_" + diagnostics::class_suffix(rho)];
         line << " kinetic_energy " << row["kinetic_energy"];
+        if (continuum)
+          for (const char *name : {"pressure_drop", "medium_mass", "bed_height",
+                                   "eps_m_min", "eps_m_max"})
+            line << ' ' << name << ' ' << row[name];
         pcout << line.str() << std::endl;
       }
     layers->sample(time, *dem);
@@ -167,7 +255,11 @@ namespace flotsam
   {
     TimerOutput::Scope t(timer, "output");
     dem->update_cell_association();
-    snapshots->write(time, tria, dem->particle_handler());
+    if (continuum)
+      snapshots->write(time, tria, dem->particle_handler(),
+                       [this](DataOut<dim, dim> &out) { continuum->add_fields(out); });
+    else
+      snapshots->write(time, tria, dem->particle_handler());
     ++n_snapshots;
   }
 
@@ -186,7 +278,12 @@ namespace flotsam
     std::ostringstream line;
     line << "t = " << std::setprecision(4) << std::fixed << time << " s"
          << "  step " << step_number << "  dt = " << std::scientific
-         << std::setprecision(2) << last_dt << " s  DEM steps " << dem->n_steps() << " of " << dem->time_step()
+         << std::setprecision(2) << last_dt << " s";
+    if (continuum)
+      line << " (" << last_nonlinear_iterations << " outer, "
+           << last_linear_iterations << " linear its, " << n_rejected_steps
+           << " rejected)";
+    line << "  DEM steps " << dem->n_steps() << " of " << dem->time_step()
          << " s  wall " << std::fixed << std::setprecision(1) << elapsed
          << " s  left ~" << left << " s  (" << Utilities::MPI::n_mpi_processes(comm)
          << " MPI rank(s))";
@@ -224,8 +321,10 @@ namespace flotsam
 
     while (time < prm.control.end_time * (1. - 1e-12))
       {
-        last_dt = next_time_step();
-        advance_particles(time + last_dt); // NUMERICS.md step 1
+        last_dt = advance_continuum(next_time_step());
+        // NUMERICS.md step 1; the fields do not act on the particles until
+        // the coupling lands, so the order does not matter yet.
+        advance_particles(time + last_dt);
         time += last_dt;
         ++step_number;
         adapt_mesh_if_due();

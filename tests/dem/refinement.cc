@@ -95,7 +95,7 @@ main(int argc, char **argv)
       const double t = 0.025 * cycle;
       fixed.advance_to(t);
       adapted.advance_to(t);
-      refine_around_particles(tria, adapted, adaptation);
+      adapt_mesh<2>(tria, adapted, nullptr, adaptation);
 
       // Each particle inside its own, locally owned, active cell.
       unsigned int misplaced = 0;

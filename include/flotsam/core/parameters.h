@@ -3,6 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <flotsam/continuum/two_fluid_parameters.h>
 #include <flotsam/core/bed_geometry.h>
 #include <flotsam/core/simulation_control.h>
 #include <flotsam/dem/dem_parameters.h>
@@ -18,6 +19,7 @@ namespace flotsam
   {
     SimulationControl             control;
     BedGeometry                   geometry;
+    continuum::TwoFluidParameters fluid;
     dem::DEMParameters            particles;
     MeshAdaptationParameters      adaptation;
     diagnostics::LayerParameters  layers;

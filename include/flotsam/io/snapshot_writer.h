@@ -1,6 +1,7 @@
 #ifndef flotsam_io_snapshot_writer_h
 #define flotsam_io_snapshot_writer_h
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,8 @@ namespace dealii
     class ParticleHandler;
   }
   class XDMFEntry;
+  template <int dim, int spacedim>
+  class DataOut;
 } // namespace dealii
 
 namespace flotsam::io
@@ -33,16 +36,20 @@ namespace flotsam::io
     SnapshotWriter(const std::string &directory, double slab_thickness);
     ~SnapshotWriter();
 
+    // add_fields attaches the continuum's fields, if there are any.
+    using FieldHook = std::function<void(dealii::DataOut<dim, dim> &)>;
     void
     write(double                                                      time,
           const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
-          const dealii::Particles::ParticleHandler<dim, dim> &particles);
+          const dealii::Particles::ParticleHandler<dim, dim> &particles,
+          const FieldHook                                    &add_fields = {});
 
   private:
     void
     write_fields(double                                                      time,
                  const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
-                 const dealii::Particles::ParticleHandler<dim, dim> &particles);
+                 const dealii::Particles::ParticleHandler<dim, dim> &particles,
+                 const FieldHook                                    &add_fields);
     void
     write_particles(double                                                      time,
                     const dealii::parallel::distributed::Triangulation<dim, dim> &tria,

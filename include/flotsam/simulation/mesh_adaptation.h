@@ -3,6 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <flotsam/continuum/two_fluid_solver.h>
 #include <flotsam/dem/dem_solver.h>
 
 namespace flotsam
@@ -12,6 +13,8 @@ namespace flotsam
     bool         enabled;
     unsigned int interval;
     unsigned int maximum_level;
+    double       refine_fraction;
+    double       coarsen_fraction;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
@@ -19,16 +22,16 @@ namespace flotsam
     parse_parameters(dealii::ParameterHandler &prm);
   };
 
-  // Refines the cells that hold particles (up to the maximum level) and
-  // coarsens the others, carrying the particles through the mesh change.
-  // The continuum indicator (bed surface, bubble edges) joins it with the
-  // two-fluid model.
+  // Adapts the mesh and carries particles and fields through the change.
+  // With the continuum the eps_m-gradient indicator (bed surface, bubble
+  // edges) decides; without it the cells holding particles are refined and
+  // the others coarsened. continuum may be null.
   template <int dim>
   void
-  refine_around_particles(
-    dealii::parallel::distributed::Triangulation<dim, dim> &tria,
-    dem::DEMSolver<dim>                                    &dem,
-    const MeshAdaptationParameters                         &prm);
+  adapt_mesh(dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+             dem::DEMSolver<dim>                                    &dem,
+             continuum::TwoFluidSolver<dim>                         *continuum,
+             const MeshAdaptationParameters                         &prm);
 } // namespace flotsam
 
 #endif

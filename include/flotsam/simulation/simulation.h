@@ -8,6 +8,7 @@
 
 #include <deal.II/fe/mapping_q.h>
 
+#include <flotsam/continuum/two_fluid_solver.h>
 #include <flotsam/core/parameters.h>
 #include <flotsam/diagnostics/bed_diagnostics.h>
 #include <flotsam/dem/dem_solver.h>
@@ -39,6 +40,8 @@ namespace flotsam
     prepare_output_directory();
     double
     next_time_step() const;
+    double
+    advance_continuum(double dt);
     void
     advance_particles(double t_end);
     void
@@ -59,11 +62,14 @@ namespace flotsam
     dealii::parallel::distributed::Triangulation<dim, dim> tria;
     dealii::MappingQ<dim>                          mapping;
     std::unique_ptr<dem::DEMSolver<dim>>           dem;
-    std::unique_ptr<io::CSVWriter>                 timeseries;
+    std::unique_ptr<continuum::TwoFluidSolver<dim>> continuum;
+    std::unique_ptr<io::CSVWriter>                 timeseries, step_log;
     std::unique_ptr<io::SnapshotWriter<dim>>       snapshots;
     std::unique_ptr<diagnostics::LayerStatistics<dim>> layers;
 
-    double       time = 0., last_dt = 0.;
+    double       time = 0., last_dt = 0., proposed_dt = 0.;
+    unsigned int last_nonlinear_iterations = 0, last_linear_iterations = 0,
+                 n_rejected_steps = 0;
     unsigned int step_number = 0, n_diagnostics = 0, n_snapshots = 0;
     double       wall_start = 0., wall_last_progress = 0.;
   };

@@ -1,0 +1,65 @@
+#ifndef flotsam_continuum_two_fluid_parameters_h
+#define flotsam_continuum_two_fluid_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <flotsam/closures/drag.h>
+#include <flotsam/closures/kinetic_theory.h>
+
+#include <string>
+
+namespace flotsam::continuum
+{
+  enum class GranularTemperatureModel
+  {
+    algebraic,
+    constant
+  };
+
+  enum class MediumWallModel
+  {
+    free_slip,
+    no_slip
+  };
+
+  // The gas and medium continua (MODEL.md sections 2, 3) and the settings
+  // of their solver (NUMERICS.md); sections gas, medium and continuum.
+  struct TwoFluidParameters
+  {
+    bool enabled;
+
+    closures::GasProperties gas;
+    double                  inlet_superficial_velocity;
+    double                  outlet_pressure;
+
+    closures::MediumProperties medium;
+    double                     initial_volume_fraction;
+    double                     static_bed_height;
+    double                     friction_angle; // [rad]
+    closures::DragSwitch       drag_switch;
+    GranularTemperatureModel   granular_temperature_model;
+    double                     constant_granular_temperature;
+    MediumWallModel            wall_model;
+
+    unsigned int max_nonlinear_iterations;
+    double       volume_fraction_tolerance;
+    double       velocity_tolerance;
+    double       linear_tolerance;
+    double       packing_tolerance;
+    double       dilute_limit;
+
+    // Void fraction of the packed bed, eps_g* = 1 - eps_m,max.
+    double
+    packed_void_fraction() const
+    {
+      return 1. - medium.packing_fraction;
+    }
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+  };
+} // namespace flotsam::continuum
+
+#endif

@@ -1,0 +1,235 @@
+#ifndef flotsam_continuum_two_fluid_solver_h
+#define flotsam_continuum_two_fluid_solver_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/base/timer.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping.h>
+
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <flotsam/continuum/two_fluid_parameters.h>
+#include <flotsam/core/bed_geometry.h>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  template <int dim, int spacedim>
+  class DataOut;
+  namespace parallel::distributed
+  {
+    template <int dim, typename VectorType, int spacedim>
+    class SolutionTransfer;
+  }
+} // namespace dealii
+
+namespace flotsam::continuum
+{
+  struct StepReport
+  {
+    bool         accepted = false;
+    unsigned int nonlinear_iterations = 0;
+    unsigned int linear_iterations = 0;
+    double       clipped_mass_fraction = 0.; // see clip_and_rescale
+    std::string  failure; // why the step was rejected, empty if accepted
+  };
+
+  // The timeseries.csv columns of the continuum (CASES.md).
+  struct ContinuumDiagnostics
+  {
+    double p_bottom_centre;   // relative to the outlet [Pa]
+    double pressure_drop;     // inlet average minus outlet [Pa]
+    double medium_mass;       // [kg], per unit depth in 2D [kg/m]
+    double mean_speed_medium; // eps_m-weighted mean |u_m| [m/s]
+    double bed_height;        // width-averaged eps_m falls below half packed [m]
+    double eps_m_min, eps_m_max;
+  };
+
+  // Gas and medium as two interpenetrating continua (MODEL.md M2-M6) on
+  // equal-order Q1 elements; the time step is the pressure correction of
+  // NUMERICS.md with partial elimination of the drag, and the medium
+  // fraction is transported by a bounded low-order algebraic scheme with
+  // the frictional pressure implicit (doc/theory/two_fluid.md).
+  //
+  // Particle sources (issue 5) enter through particle_sources(): nodal
+  // eps_p and, per velocity component, an implicit drag coefficient and an
+  // explicit force density; they are zero until the coupling fills them.
+  template <int dim>
+  class TwoFluidSolver
+  {
+  public:
+    using Vector = dealii::TrilinosWrappers::MPI::Vector;
+    static constexpr unsigned int n_velocity_components = 2 * dim;
+
+    TwoFluidSolver(const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+                   const dealii::Mapping<dim>     &mapping,
+                   const TwoFluidParameters       &parameters,
+                   const BedGeometry              &geometry,
+                   const dealii::Tensor<1, dim>   &gravity,
+                   dealii::TimerOutput            &timer);
+    ~TwoFluidSolver();
+
+    // Degrees of freedom and the static bed at rest, hydrostatic pressure.
+    void
+    setup();
+
+    // Largest step allowed by the CFL number of both phases [s].
+    double
+    stable_time_step(double cfl) const;
+
+    // Advance from t^n by dt; a rejected step leaves the state at t^n.
+    StepReport
+    advance(double dt);
+
+    ContinuumDiagnostics
+    diagnostics() const;
+
+    // Adds the output contract's fields (CASES.md) to data_out.
+    void
+    add_fields(dealii::DataOut<dim, dim> &data_out) const;
+
+    // Adaptation: set flags from the eps_m gradient, then transfer.
+    void
+    flag_cells_by_volume_fraction_gradient(double refine_fraction,
+                                           double coarsen_fraction,
+                                           unsigned int maximum_level) const;
+    void
+    prepare_for_mesh_change();
+    void
+    reinit_after_mesh_change();
+
+    // Nodal values, as from a lumped L2 projection of the kernel sums.
+    struct ParticleSources
+    {
+      Vector eps_p, eps_p_old;      // scalar layout [-]
+      Vector drag_coefficient_gas;  // scalar layout, sum K V D [kg/(m^3 s)]
+      Vector drag_coefficient_medium;
+      Vector drag_force;            // velocity layout, sum K V D v [N/m^3]
+    };
+    ParticleSources &
+    particle_sources();
+
+    const dealii::DoFHandler<dim> &
+    scalar_dof_handler() const
+    {
+      return dof_scalar;
+    }
+    const dealii::DoFHandler<dim> &
+    velocity_dof_handler() const
+    {
+      return dof_velocity;
+    }
+    const Vector &
+    medium_fraction() const
+    {
+      return eps_m;
+    }
+    const Vector &
+    pressure() const
+    {
+      return p;
+    }
+    const Vector &
+    velocities() const
+    {
+      return u;
+    }
+
+  private:
+    void
+    setup_dofs();
+    void
+    set_initial_state();
+    void
+    build_velocity_constraints();
+    void
+    update_nodal_closures();
+    // Matrices and preconditioners are built once per step, with the
+    // coefficients (drag, viscosity, inertia, convection) at t^n; the outer
+    // iterations only reassemble right-hand sides.
+    void
+    assemble_momentum_matrix(double dt);
+    void
+    assemble_pressure_matrix();
+    unsigned int
+    solve_momentum_predictor();
+    unsigned int
+    solve_pressure_correction(double dt);
+    void
+    correct_velocities();
+    // Lumped L2 projection of grad f onto the nodes (velocity layout, in
+    // the gas components).
+    Vector
+    nodal_gradient(const Vector &f) const;
+    unsigned int
+    transport_medium_fraction(double dt);
+    double
+    clip_and_rescale(Vector &eps) const;
+    void
+    restore_old_state();
+    void
+    accept_new_state();
+
+    const dealii::parallel::distributed::Triangulation<dim, dim> &tria;
+    const dealii::Mapping<dim>                                   &mapping;
+    const TwoFluidParameters                                      prm;
+    const BedGeometry                                             geometry;
+    const dealii::Tensor<1, dim>                                  gravity;
+    dealii::TimerOutput                                          &timer;
+    MPI_Comm                                                      comm;
+
+    dealii::FE_Q<dim>       fe_scalar;
+    dealii::FESystem<dim>   fe_velocity; // gas 0..dim-1, medium dim..2dim-1
+    dealii::DoFHandler<dim> dof_scalar, dof_velocity;
+    dealii::IndexSet        owned_s, relevant_s, owned_v, relevant_v;
+
+    dealii::AffineConstraints<double> constraints_s;   // hanging nodes
+    dealii::AffineConstraints<double> constraints_p;   // + p' = 0 at outlet
+    dealii::AffineConstraints<double> constraints_v;   // + velocity BCs
+    dealii::AffineConstraints<double> constraints_vh;  // hanging nodes only
+
+    // Velocity dofs of each locally relevant scalar node, by component.
+    std::vector<std::array<dealii::types::global_dof_index, 2 * dim>> node_velocity_dofs;
+
+    dealii::TrilinosWrappers::SparseMatrix matrix_v, matrix_p, matrix_e;
+    dealii::TrilinosWrappers::PreconditionILU momentum_preconditioner;
+    dealii::TrilinosWrappers::PreconditionAMG pressure_preconditioner;
+    Vector                                    momentum_rhs_fixed; // owned
+
+    // State (ghosted): the iterate and the last accepted time level.
+    Vector eps_m, eps_m_old, p, p_old, u, u_old;
+    // Nodal closure values, lagged by one outer iteration (ghosted).
+    Vector theta, p_kinetic, solid_pressure, beta_gm;
+    // Lumped quantities of the current momentum system (ghosted).
+    // Per unit volume: a_k = eps_k rho_k / dt, the drag beta_gm, and the
+    // partial-elimination coefficients d_g, d_m (NUMERICS.md appendix).
+    Vector lumped_volume, inertia_gas, inertia_medium, correction_gas,
+      correction_medium, medium_diagonal;
+    Vector pressure_correction;
+    mutable Vector gas_fraction_output;
+    ParticleSources sources;
+
+    using Transfer =
+      dealii::parallel::distributed::SolutionTransfer<dim, Vector, dim>;
+    std::unique_ptr<Transfer> transfer_s, transfer_v;
+    double mass_before_transfer = 0.;
+    double clipped_mass_fraction = 0.; // largest in the current step
+  };
+} // namespace flotsam::continuum
+
+#endif

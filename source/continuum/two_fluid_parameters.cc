@@ -1,0 +1,134 @@
+#include <flotsam/continuum/two_fluid_parameters.h>
+#include <flotsam/core/input_error.h>
+
+#include <cmath>
+
+namespace flotsam::continuum
+{
+  using namespace dealii;
+
+  void
+  TwoFluidParameters::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("gas");
+    prm.declare_entry("density", "1.205", Patterns::Double(0.),
+                      "Gas density rho_g [kg/m^3].");
+    prm.declare_entry("viscosity", "1.8e-5", Patterns::Double(0.),
+                      "Gas dynamic viscosity mu_g [Pa s].");
+    prm.declare_entry("inlet superficial velocity", "0.1", Patterns::Double(0.),
+                      "Superficial gas velocity eps_g u_g through the bottom "
+                      "inlet, uniform over it [m/s].");
+    prm.declare_entry("outlet pressure", "0", Patterns::Double(),
+                      "Gauge pressure at the top outlet [Pa].");
+    prm.leave_subsection();
+
+    prm.enter_subsection("medium");
+    prm.declare_entry("diameter", "2e-4", Patterns::Double(0.),
+                      "Medium (magnetite) particle diameter d_m [m].");
+    prm.declare_entry("density", "4200", Patterns::Double(0.),
+                      "Medium material density rho_m [kg/m^3].");
+    prm.declare_entry("initial volume fraction", "0.6", Patterns::Double(0., 1.),
+                      "Medium volume fraction of the static bed at the start, "
+                      "below 'initial bed height' (zero above) [-].");
+    prm.declare_entry("packed volume fraction", "0.6", Patterns::Double(0., 1.),
+                      "eps_m,max = 1 - eps_g*: above it the frictional "
+                      "pressure P* = 1e24 (eps_g* - eps_g)^10 Pa acts [-].");
+    prm.declare_entry("restitution coefficient", "0.9", Patterns::Double(0., 1.),
+                      "Medium particle-particle restitution e of the kinetic "
+                      "theory [-].");
+    prm.declare_entry("angle of internal friction", "30", Patterns::Double(0., 90.),
+                      "Angle phi of the Schaeffer frictional viscosity [deg].");
+    prm.declare_entry("granular temperature model", "algebraic",
+                      Patterns::Selection("algebraic|constant"),
+                      "algebraic: MFIX's local-equilibrium Theta (MODEL.md "
+                      "3.1); constant: Theta = 'constant granular "
+                      "temperature' everywhere [-].");
+    prm.declare_entry("constant granular temperature", "1e-4",
+                      Patterns::Double(0.),
+                      "Theta of the 'constant' model [m^2/s^2].");
+    prm.declare_entry("drag model", "gidaspow",
+                      Patterns::Selection("gidaspow|gidaspow blended"),
+                      "Gas-medium drag (M8): gidaspow switches sharply from "
+                      "Ergun to Wen-Yu at eps_g = 0.8; gidaspow blended uses "
+                      "the arctan blend of Huilin & Gidaspow (2003) [-].");
+    prm.declare_entry("wall model", "free slip",
+                      Patterns::Selection("free slip|no slip"),
+                      "Medium velocity condition on the side walls; the gas "
+                      "has no slip there [-].");
+    prm.leave_subsection();
+
+    prm.enter_subsection("continuum");
+    prm.declare_entry("enabled", "true", Patterns::Bool(),
+                      "Solve the gas and medium continua; false gives a "
+                      "DEM-only run in an empty box [-].");
+    prm.declare_entry("maximum nonlinear iterations", "8", Patterns::Integer(1),
+                      "Outer (momentum, pressure, eps_m) iterations per time "
+                      "step before the step is retried with half the time "
+                      "step [-].");
+    prm.declare_entry("volume fraction tolerance", "1e-5", Patterns::Double(0.),
+                      "An outer iteration has converged when eps_m changes "
+                      "by less than this at every node [-] ...");
+    prm.declare_entry("velocity tolerance", "1e-3", Patterns::Double(0.),
+                      "... and the velocities by less than this times the "
+                      "largest of their magnitude and the inlet velocity [-].");
+    prm.declare_entry("linear solver tolerance", "1e-10", Patterns::Double(0.),
+                      "Relative residual reduction of every linear solve [-]; "
+                      "the mass error of the eps_m step is of this order.");
+    prm.declare_entry("packing tolerance", "0.03", Patterns::Double(0., 0.4),
+                      "A step whose eps_m exceeds the packed volume fraction "
+                      "by more than this is retried with half the time step "
+                      "[-].");
+    prm.declare_entry("dilute limit", "1e-6", Patterns::Double(0., 0.1),
+                      "Medium fraction below which the medium momentum "
+                      "coefficients use this value, so that the medium "
+                      "velocity stays defined where there is no medium [-].");
+    prm.leave_subsection();
+  }
+
+  void
+  TwoFluidParameters::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("gas");
+    gas.density                = prm.get_double("density");
+    gas.viscosity              = prm.get_double("viscosity");
+    inlet_superficial_velocity = prm.get_double("inlet superficial velocity");
+    outlet_pressure            = prm.get_double("outlet pressure");
+    prm.leave_subsection();
+
+    prm.enter_subsection("medium");
+    medium.diameter         = prm.get_double("diameter");
+    medium.density          = prm.get_double("density");
+    medium.restitution      = prm.get_double("restitution coefficient");
+    medium.packing_fraction = prm.get_double("packed volume fraction");
+    initial_volume_fraction = prm.get_double("initial volume fraction");
+    static_bed_height       = prm.get_double("initial bed height");
+    friction_angle = prm.get_double("angle of internal friction") * M_PI / 180.;
+    granular_temperature_model =
+      prm.get("granular temperature model") == "algebraic" ?
+        GranularTemperatureModel::algebraic :
+        GranularTemperatureModel::constant;
+    constant_granular_temperature = prm.get_double("constant granular temperature");
+    drag_switch = prm.get("drag model") == "gidaspow" ?
+                    closures::DragSwitch::sharp :
+                    closures::DragSwitch::arctan_blend;
+    wall_model = prm.get("wall model") == "free slip" ? MediumWallModel::free_slip :
+                                                        MediumWallModel::no_slip;
+    prm.leave_subsection();
+
+    prm.enter_subsection("continuum");
+    enabled                   = prm.get_bool("enabled");
+    max_nonlinear_iterations  = prm.get_integer("maximum nonlinear iterations");
+    volume_fraction_tolerance = prm.get_double("volume fraction tolerance");
+    velocity_tolerance        = prm.get_double("velocity tolerance");
+    linear_tolerance          = prm.get_double("linear solver tolerance");
+    packing_tolerance         = prm.get_double("packing tolerance");
+    dilute_limit              = prm.get_double("dilute limit");
+    prm.leave_subsection();
+
+    if (initial_volume_fraction > medium.packing_fraction + 1e-12)
+      throw InputError("medium/initial volume fraction",
+                       "is above the packed volume fraction");
+    if (medium.packing_fraction <= 0.)
+      throw InputError("medium/packed volume fraction", "must be positive");
+  }
+} // namespace flotsam::continuum

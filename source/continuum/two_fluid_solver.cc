@@ -1,0 +1,626 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/distributed/grid_refinement.h>
+#include <deal.II/distributed/solution_transfer.h>
+
+#include <deal.II/grid/grid_tools.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/fe/fe_values.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/lac/sparsity_tools.h>
+
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <flotsam/closures/kinetic_theory.h>
+#include <flotsam/continuum/two_fluid_solver.h>
+#include <flotsam/core/input_error.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace flotsam::continuum
+{
+  using namespace dealii;
+
+  template <int dim>
+  TwoFluidSolver<dim>::TwoFluidSolver(
+    const parallel::distributed::Triangulation<dim, dim> &tria,
+    const Mapping<dim>                                   &mapping,
+    const TwoFluidParameters                             &parameters,
+    const BedGeometry                                    &geometry,
+    const Tensor<1, dim>                                 &gravity,
+    TimerOutput                                          &timer)
+    : tria(tria)
+    , mapping(mapping)
+    , prm(parameters)
+    , geometry(geometry)
+    , gravity(gravity)
+    , timer(timer)
+    , comm(tria.get_communicator())
+    , fe_scalar(1)
+    , fe_velocity(FE_Q<dim>(1), 2 * dim)
+    , dof_scalar(tria)
+    , dof_velocity(tria)
+  {}
+
+  template <int dim>
+  TwoFluidSolver<dim>::~TwoFluidSolver() = default;
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::setup()
+  {
+    setup_dofs();
+    set_initial_state();
+  }
+
+  namespace
+  {
+    template <int dim>
+    void
+    reinit_matrix(TrilinosWrappers::SparseMatrix  &matrix,
+                  const DoFHandler<dim>           &dof,
+                  const AffineConstraints<double> &constraints,
+                  const IndexSet                  &owned,
+                  const IndexSet                  &relevant,
+                  MPI_Comm                         comm)
+    {
+      DynamicSparsityPattern dsp(relevant);
+      DoFTools::make_sparsity_pattern(dof, dsp, constraints, false);
+      SparsityTools::distribute_sparsity_pattern(dsp, owned, comm, relevant);
+      matrix.reinit(owned, owned, dsp, comm);
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::setup_dofs()
+  {
+    dof_scalar.distribute_dofs(fe_scalar);
+    dof_velocity.distribute_dofs(fe_velocity);
+    owned_s = dof_scalar.locally_owned_dofs();
+    owned_v = dof_velocity.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(dof_scalar, relevant_s);
+    DoFTools::extract_locally_relevant_dofs(dof_velocity, relevant_v);
+
+    node_velocity_dofs.assign(relevant_s.n_elements(), {});
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (!cell->is_artificial())
+        {
+          const typename DoFHandler<dim>::active_cell_iterator vcell(
+            &tria, cell->level(), cell->index(), &dof_velocity);
+          for (const unsigned int v : cell->vertex_indices())
+            {
+              auto &dofs =
+                node_velocity_dofs[relevant_s.index_within_set(cell->vertex_dof_index(v, 0))];
+              for (unsigned int c = 0; c < n_velocity_components; ++c)
+                dofs[c] = vcell->vertex_dof_index(v, c);
+            }
+        }
+
+    constraints_s.clear();
+    constraints_s.reinit(relevant_s);
+    DoFTools::make_hanging_node_constraints(dof_scalar, constraints_s);
+    constraints_s.close();
+
+    constraints_vh.clear();
+    constraints_vh.reinit(relevant_v);
+    DoFTools::make_hanging_node_constraints(dof_velocity, constraints_vh);
+    constraints_vh.close();
+
+    constraints_p.clear();
+    constraints_p.reinit(relevant_s);
+    DoFTools::make_hanging_node_constraints(dof_scalar, constraints_p);
+    VectorTools::interpolate_boundary_values(mapping, dof_scalar,
+                                             boundary_id::outlet,
+                                             Functions::ZeroFunction<dim>(),
+                                             constraints_p);
+    constraints_p.close();
+
+    for (Vector *v : {&eps_m, &eps_m_old, &p, &p_old, &theta, &p_kinetic,
+                      &solid_pressure, &beta_gm, &lumped_volume, &inertia_gas,
+                      &inertia_medium, &correction_gas, &correction_medium,
+                      &medium_diagonal, &pressure_correction, &sources.eps_p,
+                      &sources.eps_p_old, &sources.drag_coefficient_gas,
+                      &sources.drag_coefficient_medium})
+      v->reinit(owned_s, relevant_s, comm);
+    for (Vector *v : {&u, &u_old, &sources.drag_force})
+      v->reinit(owned_v, relevant_v, comm);
+
+    // The velocity BCs fix the same dofs every step (only the inlet value
+    // changes), so one sparsity pattern serves the whole mesh lifetime.
+    build_velocity_constraints();
+    reinit_matrix(matrix_v, dof_velocity, constraints_v, owned_v, relevant_v, comm);
+    reinit_matrix(matrix_p, dof_scalar, constraints_p, owned_s, relevant_s, comm);
+    reinit_matrix(matrix_e, dof_scalar, constraints_s, owned_s, relevant_s, comm);
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::build_velocity_constraints()
+  {
+    constraints_v.clear();
+    constraints_v.reinit(relevant_v);
+    DoFTools::make_hanging_node_constraints(dof_velocity, constraints_v);
+
+    const double tol = 1e-9 * geometry.height;
+    // Walls first: on the nodes shared with the inlet, the wall condition
+    // holds (the inlet flux itself is imposed weakly by the pressure step).
+    for (const bool inlet_pass : {false, true})
+    for (const auto &cell : dof_velocity.active_cell_iterators())
+      if (!cell->is_artificial() && cell->at_boundary())
+        {
+          const typename DoFHandler<dim>::active_cell_iterator scell(
+            &tria, cell->level(), cell->index(), &dof_scalar);
+          for (const unsigned int f : cell->face_indices())
+            {
+              const auto face = cell->face(f);
+              if (!face->at_boundary() || face->boundary_id() == boundary_id::outlet)
+                continue;
+              const bool inlet = face->boundary_id() == boundary_id::inlet;
+              if (inlet != inlet_pass)
+                continue;
+              // Walls are planes of the box; the normal is the axis on
+              // whose bounding plane the face lies.
+              unsigned int normal_axis = dim - 1;
+              if (!inlet)
+                {
+                  normal_axis = numbers::invalid_unsigned_int;
+                  for (unsigned int a = 0; a + 1 < dim; ++a)
+                    if (std::abs(face->center()[a]) < tol ||
+                        std::abs(face->center()[a] - geometry.extent<dim>(a)) < tol)
+                      normal_axis = a;
+                  if (normal_axis == numbers::invalid_unsigned_int)
+                    throw RunError("a wall face at " +
+                                   Utilities::to_string(face->center()[0]) +
+                                   " is not on a side plane of the box; walls "
+                                   "must be planes of the box");
+                }
+              for (const unsigned int fv : face->vertex_indices())
+                {
+                  const unsigned int v = GeometryInfo<dim>::face_to_cell_vertices(
+                    f, fv, cell->face_orientation(f), cell->face_flip(f),
+                    cell->face_rotation(f));
+                  const types::global_dof_index sdof = scell->vertex_dof_index(v, 0);
+                  const double eps_g =
+                    std::max(1. - eps_m(sdof) - sources.eps_p(sdof),
+                             1. - prm.medium.packing_fraction - prm.packing_tolerance);
+                  for (unsigned int c = 0; c < n_velocity_components; ++c)
+                    {
+                      const bool   gas_component = c < dim;
+                      const unsigned int axis    = c % dim;
+                      bool         fixed         = true;
+                      double       value         = 0.;
+                      if (gas_component && inlet && axis == dim - 1)
+                        value = prm.inlet_superficial_velocity / eps_g;
+                      if (!gas_component && !inlet &&
+                          prm.wall_model == MediumWallModel::free_slip)
+                        fixed = (axis == normal_axis);
+                      const types::global_dof_index dof = cell->vertex_dof_index(v, c);
+                      if (fixed && !constraints_v.is_constrained(dof))
+                        {
+                          constraints_v.add_line(dof);
+                          constraints_v.set_inhomogeneity(dof, value);
+                        }
+                    }
+                }
+            }
+        }
+    constraints_v.close();
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::set_initial_state()
+  {
+    Vector owned_eps(owned_s, comm), owned_p(owned_s, comm);
+    Vector owned_u(owned_v, comm);
+    const double g      = gravity.norm();
+    const double eps0   = prm.initial_volume_fraction;
+    const double H      = prm.static_bed_height;
+    const double L      = geometry.height;
+    std::map<types::global_dof_index, Point<dim>> points;
+    DoFTools::map_dofs_to_support_points(mapping, dof_scalar, points);
+    for (const auto i : owned_s)
+      {
+        const double y   = points.at(i)[dim - 1];
+        const double e   = (y <= H + 1e-9 * L) ? eps0 : 0.;
+        owned_eps(i)     = e;
+        // Static bed carried by the gas (fluidized state).
+        owned_p(i) = prm.outlet_pressure +
+                     (prm.medium.density - prm.gas.density) * eps0 * g *
+                       std::max(H - y, 0.) +
+                     prm.gas.density * g * (L - y);
+        const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+        owned_u(vd[dim - 1]) = prm.inlet_superficial_velocity / (1. - e);
+      }
+    owned_eps.compress(VectorOperation::insert);
+    owned_p.compress(VectorOperation::insert);
+    owned_u.compress(VectorOperation::insert);
+    constraints_s.distribute(owned_eps);
+    eps_m = owned_eps;
+    sources.eps_p = 0.;
+    sources.eps_p_old = 0.;
+    build_velocity_constraints();
+    constraints_v.distribute(owned_u);
+    constraints_p.distribute(owned_p);
+    u = owned_u;
+    p = owned_p;
+    theta = 0.;
+    p_kinetic = 0.;
+    accept_new_state();
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::accept_new_state()
+  {
+    eps_m_old = eps_m;
+    p_old     = p;
+    u_old     = u;
+    sources.eps_p_old = sources.eps_p;
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::restore_old_state()
+  {
+    eps_m = eps_m_old;
+    p     = p_old;
+    u     = u_old;
+  }
+
+  template <int dim>
+  typename TwoFluidSolver<dim>::ParticleSources &
+  TwoFluidSolver<dim>::particle_sources()
+  {
+    return sources;
+  }
+
+  template <int dim>
+  double
+  TwoFluidSolver<dim>::stable_time_step(const double cfl) const
+  {
+    double dt = std::numeric_limits<double>::max();
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          double speed = 0.;
+          for (const unsigned int v : cell->vertex_indices())
+            {
+              const auto &vd = node_velocity_dofs[relevant_s.index_within_set(
+                cell->vertex_dof_index(v, 0))];
+              // Where there is no medium, its velocity transports nothing.
+              const bool medium_present =
+                eps_m(cell->vertex_dof_index(v, 0)) > 1e-4;
+              for (unsigned int phase = 0; phase < (medium_present ? 2u : 1u); ++phase)
+                {
+                  double s2 = 0.;
+                  for (unsigned int a = 0; a < dim; ++a)
+                    s2 += u(vd[phase * dim + a]) * u(vd[phase * dim + a]);
+                  speed = std::max(speed, std::sqrt(s2));
+                }
+            }
+          if (speed > 0.)
+            dt = std::min(dt, cfl * cell->minimum_vertex_distance() / speed);
+        }
+    return Utilities::MPI::min(dt, comm);
+  }
+
+  template <int dim>
+  StepReport
+  TwoFluidSolver<dim>::advance(const double dt)
+  {
+    StepReport report;
+    Vector     previous_eps(eps_m), previous_u(u);
+    clipped_mass_fraction = 0.;
+    for (unsigned int k = 1; k <= prm.max_nonlinear_iterations; ++k)
+      {
+        report.nonlinear_iterations = k;
+        previous_eps = eps_m;
+        previous_u   = u;
+        try
+          {
+            if (k == 1)
+              {
+                update_nodal_closures();
+                assemble_momentum_matrix(dt);
+                assemble_pressure_matrix();
+              }
+            update_nodal_closures();
+            report.linear_iterations += solve_momentum_predictor();
+            report.linear_iterations += solve_pressure_correction(dt);
+            correct_velocities();
+            report.linear_iterations += transport_medium_fraction(dt);
+          }
+        catch (const SolverControl::NoConvergence &e)
+          {
+            report.failure = "a linear solver did not converge (" +
+                             std::to_string(e.last_step) + " iterations)";
+            break;
+          }
+
+        // Bounds and change over the iteration (max norms, all ranks).
+        double eps_min = 1., eps_max = 0., d_eps = 0., d_u = 0., u_max = 0.;
+        bool   finite  = true;
+        for (const auto i : owned_s)
+          {
+            const double e = eps_m(i);
+            finite  = finite && std::isfinite(e);
+            eps_min = std::min(eps_min, e);
+            eps_max = std::max(eps_max, e);
+            d_eps   = std::max(d_eps, std::abs(e - previous_eps(i)));
+          }
+        for (const auto i : owned_v)
+          {
+            finite = finite && std::isfinite(u(i));
+            d_u    = std::max(d_u, std::abs(u(i) - previous_u(i)));
+            u_max  = std::max(u_max, std::abs(u(i)));
+          }
+        finite  = Utilities::MPI::min(finite ? 1 : 0, comm) == 1;
+        eps_min = Utilities::MPI::min(eps_min, comm);
+        eps_max = Utilities::MPI::max(eps_max, comm);
+        d_eps   = Utilities::MPI::max(d_eps, comm);
+        d_u     = Utilities::MPI::max(d_u, comm);
+        u_max   = Utilities::MPI::max(u_max, comm);
+        if (!finite)
+          {
+            report.failure = "the solution is not finite";
+            break;
+          }
+        if (eps_min < -1e3 * prm.linear_tolerance ||
+            eps_max > prm.medium.packing_fraction + prm.packing_tolerance)
+          {
+            report.failure = "eps_m left [0, packed + tolerance]: " +
+                             std::to_string(eps_min) + " .. " +
+                             std::to_string(eps_max);
+            break;
+          }
+        if (d_eps < prm.volume_fraction_tolerance &&
+            d_u < prm.velocity_tolerance *
+                    std::max(u_max, prm.inlet_superficial_velocity))
+          {
+            report.accepted              = true;
+            report.clipped_mass_fraction = clipped_mass_fraction;
+            accept_new_state();
+            return report;
+          }
+        if (k == prm.max_nonlinear_iterations)
+          report.failure = "no convergence in " + std::to_string(k) +
+                           " outer iterations (max change of eps_m " +
+                           std::to_string(d_eps) + ", of velocity " +
+                           std::to_string(d_u) + " m/s)";
+      }
+    restore_old_state();
+    return report;
+  }
+
+  template <int dim>
+  ContinuumDiagnostics
+  TwoFluidSolver<dim>::diagnostics() const
+  {
+    ContinuumDiagnostics result;
+    const QGauss<dim>     quad(2);
+    const QGauss<dim - 1> face_quad(2);
+    FEValues<dim>         fv(mapping, fe_scalar, quad,
+                     update_values | update_JxW_values | update_quadrature_points);
+    FEValues<dim>         fvv(mapping, fe_velocity, quad, update_values);
+    FEFaceValues<dim>     ffv(mapping, fe_scalar, face_quad,
+                          update_values | update_JxW_values);
+    std::vector<double>         e_q(quad.size()), p_q(face_quad.size());
+    std::vector<Tensor<1, dim>> um_q(quad.size());
+    const FEValuesExtractors::Vector medium(dim);
+
+    // Width-averaged eps_m in horizontal bins of the finest cell height.
+    const double min_h = GridTools::minimal_cell_diameter(tria, mapping) /
+                         std::sqrt(double(dim));
+    const unsigned int n_bins =
+      std::max(1u, static_cast<unsigned int>(std::round(geometry.height / min_h)));
+    std::vector<double> bin_eps(n_bins, 0.), bin_volume(n_bins, 0.);
+
+    double mass = 0., eps_volume = 0., eps_speed = 0., inlet_p = 0., inlet_area = 0.;
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fv.reinit(cell);
+          fv.get_function_values(eps_m, e_q);
+          const typename DoFHandler<dim>::active_cell_iterator vcell(
+            &tria, cell->level(), cell->index(), &dof_velocity);
+          fvv.reinit(vcell);
+          fvv[medium].get_function_values(u, um_q);
+          for (unsigned int q = 0; q < quad.size(); ++q)
+            {
+              const double JxW = fv.JxW(q);
+              mass += prm.medium.density * e_q[q] * JxW;
+              eps_volume += e_q[q] * JxW;
+              eps_speed += e_q[q] * um_q[q].norm() * JxW;
+              const unsigned int b = std::min(
+                n_bins - 1,
+                static_cast<unsigned int>(fv.quadrature_point(q)[dim - 1] /
+                                          geometry.height * n_bins));
+              bin_eps[b] += e_q[q] * JxW;
+              bin_volume[b] += JxW;
+            }
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == boundary_id::inlet)
+              {
+                ffv.reinit(cell, f);
+                ffv.get_function_values(p, p_q);
+                for (unsigned int q = 0; q < face_quad.size(); ++q)
+                  {
+                    inlet_p += p_q[q] * ffv.JxW(q);
+                    inlet_area += ffv.JxW(q);
+                  }
+              }
+        }
+    mass       = Utilities::MPI::sum(mass, comm);
+    eps_volume = Utilities::MPI::sum(eps_volume, comm);
+    eps_speed  = Utilities::MPI::sum(eps_speed, comm);
+    inlet_p    = Utilities::MPI::sum(inlet_p, comm);
+    inlet_area = Utilities::MPI::sum(inlet_area, comm);
+    Utilities::MPI::sum(ArrayView<const double>(bin_eps), comm,
+                        ArrayView<double>(bin_eps));
+    Utilities::MPI::sum(ArrayView<const double>(bin_volume), comm,
+                        ArrayView<double>(bin_volume));
+
+    result.medium_mass       = mass;
+    result.mean_speed_medium = eps_volume > 0. ? eps_speed / eps_volume : 0.;
+    result.pressure_drop     = inlet_p / inlet_area - prm.outlet_pressure;
+
+    // Bed surface: first bin (from the bottom) below half the packed value,
+    // interpolated linearly between bin centres.
+    const double threshold = 0.5 * prm.medium.packing_fraction;
+    result.bed_height      = 0.;
+    double previous        = bin_volume[0] > 0. ? bin_eps[0] / bin_volume[0] : 0.;
+    for (unsigned int b = 0; b < n_bins; ++b)
+      {
+        const double mean = bin_volume[b] > 0. ? bin_eps[b] / bin_volume[b] : 0.;
+        const double y    = (b + 0.5) * geometry.height / n_bins;
+        if (mean < threshold)
+          {
+            if (b == 0)
+              result.bed_height = 0.;
+            else
+              result.bed_height =
+                y - geometry.height / n_bins * (threshold - mean) /
+                      std::max(previous - mean, 1e-300);
+            break;
+          }
+        previous = mean;
+      }
+
+    // Pressure at the bottom centre: the cell owning it evaluates it.
+    Point<dim> centre;
+    for (unsigned int a = 0; a + 1 < dim; ++a)
+      centre[a] = 0.5 * geometry.extent<dim>(a);
+    double found = 0., value = 0.;
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->at_boundary() &&
+          cell->point_inside(centre))
+        {
+          const Point<dim> ref = mapping.transform_real_to_unit_cell(cell, centre);
+          dealii::Vector<double> local(fe_scalar.n_dofs_per_cell());
+          cell->get_dof_values(p, local);
+          for (unsigned int i = 0; i < local.size(); ++i)
+            value += local[i] * fe_scalar.shape_value(i, ref);
+          found = 1.;
+          break;
+        }
+    found = Utilities::MPI::sum(found, comm);
+    value = Utilities::MPI::sum(value, comm);
+    result.p_bottom_centre = value / std::max(found, 1.) - prm.outlet_pressure;
+
+    double emin = 1., emax = 0.;
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          emin = std::min(emin, eps_m(i));
+          emax = std::max(emax, eps_m(i));
+        }
+    result.eps_m_min = Utilities::MPI::min(emin, comm);
+    result.eps_m_max = Utilities::MPI::max(emax, comm);
+    return result;
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::add_fields(DataOut<dim, dim> &data_out) const
+  {
+    // DataOut keeps a reference, so eps_g lives in the solver.
+    Vector owned_g(owned_s, comm);
+    for (const auto i : owned_s)
+      owned_g(i) = 1. - eps_m(i) - sources.eps_p(i);
+    owned_g.compress(VectorOperation::insert);
+    gas_fraction_output.reinit(owned_s, relevant_s, comm);
+    gas_fraction_output = owned_g;
+    data_out.add_data_vector(dof_scalar, eps_m, "eps_m");
+    data_out.add_data_vector(dof_scalar, gas_fraction_output, "eps_g");
+    data_out.add_data_vector(dof_scalar, p, "p");
+    data_out.add_data_vector(dof_scalar, theta, "theta");
+    data_out.add_data_vector(dof_scalar, solid_pressure, "P_m");
+    data_out.add_data_vector(dof_scalar, beta_gm, "beta_gm");
+    std::vector<std::string> names(2 * dim, "u_g");
+    for (unsigned int a = 0; a < dim; ++a)
+      names[dim + a] = "u_m";
+    std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      interpretation(2 * dim, DataComponentInterpretation::component_is_part_of_vector);
+    data_out.add_data_vector(dof_velocity, u, names, interpretation);
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::flag_cells_by_volume_fraction_gradient(
+    const double       refine_fraction,
+    const double       coarsen_fraction,
+    const unsigned int maximum_level) const
+  {
+    // Indicator: h^(1+dim/2) |grad eps_m| at the cell centre, the jump of
+    // eps_m across the cell; it marks the bed surface and bubble edges.
+    dealii::Vector<float> indicator(tria.n_active_cells());
+    const QMidpoint<dim>  quad;
+    FEValues<dim>         fv(mapping, fe_scalar, quad, update_gradients);
+    std::vector<Tensor<1, dim>> grad(1);
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fv.reinit(cell);
+          fv.get_function_gradients(eps_m, grad);
+          indicator[cell->active_cell_index()] =
+            grad[0].norm() * std::pow(cell->diameter(), 1. + 0.5 * dim);
+        }
+    auto &t = const_cast<parallel::distributed::Triangulation<dim, dim> &>(tria);
+    parallel::distributed::GridRefinement::refine_and_coarsen_fixed_fraction(
+      t, indicator, refine_fraction, coarsen_fraction);
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned() &&
+          static_cast<unsigned int>(cell->level()) >= maximum_level)
+        cell->clear_refine_flag();
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::prepare_for_mesh_change()
+  {
+    mass_before_transfer = diagnostics().medium_mass;
+    transfer_s = std::make_unique<Transfer>(dof_scalar);
+    transfer_v = std::make_unique<Transfer>(dof_velocity);
+    transfer_s->prepare_for_coarsening_and_refinement(
+      std::vector<const Vector *>{&eps_m, &p, &theta, &p_kinetic});
+    transfer_v->prepare_for_coarsening_and_refinement(u);
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::reinit_after_mesh_change()
+  {
+    setup_dofs();
+    Vector e(owned_s, comm), pp(owned_s, comm), th(owned_s, comm), pk(owned_s, comm);
+    Vector uu(owned_v, comm);
+    std::vector<Vector *> scalars{&e, &pp, &th, &pk};
+    transfer_s->interpolate(scalars);
+    transfer_v->interpolate(uu);
+    for (Vector *v : scalars)
+      constraints_s.distribute(*v);
+    eps_m = e;
+    build_velocity_constraints();
+    constraints_v.distribute(uu);
+    p         = pp;
+    theta     = th;
+    p_kinetic = pk;
+    u         = uu;
+    transfer_s.reset();
+    transfer_v.reset();
+    accept_new_state();
+  }
+
+  template class TwoFluidSolver<2>;
+  template class TwoFluidSolver<3>;
+} // namespace flotsam::continuum

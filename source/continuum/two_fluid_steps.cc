@@ -1,0 +1,733 @@
+// The steps of one outer iteration of the two-fluid time step
+// (NUMERICS.md steps 3-5; doc/theory/two_fluid.md).
+
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/fe/fe_values.h>
+
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/lac/trilinos_precondition.h>
+
+#include <flotsam/closures/drag.h>
+#include <flotsam/closures/kinetic_theory.h>
+#include <flotsam/continuum/two_fluid_solver.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace flotsam::continuum
+{
+  using namespace dealii;
+
+  namespace
+  {
+    // Discrete upwinding (Kuzmin & Turek 2002): add the smallest symmetric
+    // graph Laplacian that makes every off-diagonal entry non-positive, so
+    // the local operator is a Z-matrix with its column sums unchanged.
+    void
+    add_graph_viscosity(FullMatrix<double> &a)
+    {
+      for (unsigned int v = 0; v < a.m(); ++v)
+        for (unsigned int w = v + 1; w < a.n(); ++w)
+          {
+            const double d = std::max({0., a(v, w), a(w, v)});
+            a(v, w) -= d;
+            a(w, v) -= d;
+            a(v, v) += d;
+            a(w, w) += d;
+          }
+    }
+
+    unsigned int
+    solve_gmres(const TrilinosWrappers::SparseMatrix &matrix,
+                TrilinosWrappers::MPI::Vector        &x,
+                const TrilinosWrappers::MPI::Vector  &b,
+                const TrilinosWrappers::PreconditionBase &preconditioner,
+                const double                          tolerance)
+    {
+      SolverControl control(1000, std::max(tolerance * b.l2_norm(), 1e-300));
+      SolverGMRES<TrilinosWrappers::MPI::Vector> solver(
+        control,
+        // Right preconditioning: the stopping test sees the true residual.
+        SolverGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(50, true));
+      solver.solve(matrix, x, b, preconditioner);
+      return control.last_step();
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::update_nodal_closures()
+  {
+    TimerOutput::Scope t(timer, "continuum: closures");
+    Vector owned(owned_s, comm);
+    const double eps_g_star = prm.packed_void_fraction();
+    for (const auto i : owned_s)
+      owned(i) = p_kinetic(i) +
+                 closures::frictional_pressure(1. - eps_m(i) - sources.eps_p(i),
+                                               eps_g_star);
+    owned.compress(VectorOperation::insert);
+    constraints_s.distribute(owned);
+    solid_pressure = owned;
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::assemble_momentum_matrix(const double dt)
+  {
+    TimerOutput::Scope t(timer, "continuum: momentum matrix");
+    build_velocity_constraints();
+    matrix_v = 0.;
+    Vector rhs(owned_v, comm);
+    // Lumped integrals of the nodes, assembled over ghost boundaries.
+    Vector vol, a_g, a_m, drag, th, pk;
+    for (Vector *v : {&vol, &a_g, &a_m, &drag, &th, &pk})
+      v->reinit(owned_s, relevant_s, comm, /*vector_writable=*/true);
+
+    const QGauss<dim> quad(2);
+    FEValues<dim>     fv_s(mapping, fe_scalar, quad,
+                       update_values | update_gradients | update_JxW_values);
+    FEValues<dim>     fv_v(mapping, fe_velocity, quad, update_values | update_gradients);
+    const FEValuesExtractors::Vector gas(0), medium(dim);
+    const unsigned int n_s = fe_scalar.n_dofs_per_cell();
+    const unsigned int n_v = fe_velocity.n_dofs_per_cell();
+    const unsigned int n_q = quad.size();
+
+    FullMatrix<double> cell_matrix(n_v, n_v), conv_g(n_s, n_s), conv_m(n_s, n_s);
+    dealii::Vector<double> cell_rhs(n_v), l_vol(n_s), l_ag(n_s), l_am(n_s),
+      l_drag(n_s), l_th(n_s), l_pk(n_s);
+    std::vector<types::global_dof_index> dofs_s(n_s), dofs_v(n_v);
+    std::vector<double>                  e_q(n_q), ep_q(n_q);
+    std::vector<Tensor<1, dim>>          ug_q(n_q), um_q(n_q);
+    std::vector<Tensor<2, dim>>          gug_q(n_q), gum_q(n_q);
+    std::vector<SymmetricTensor<2, dim>> sym(n_v);
+    std::vector<double>                  div(n_v);
+    // Local velocity dof of (component, vertex), and the reverse.
+    std::vector<unsigned int> comp(n_v), vertex(n_v);
+    std::vector<std::array<unsigned int, 2 * dim>> local_dof(n_s);
+    for (unsigned int i = 0; i < n_v; ++i)
+      {
+        comp[i]   = fe_velocity.system_to_component_index(i).first;
+        vertex[i] = fe_velocity.system_to_component_index(i).second;
+        local_dof[vertex[i]][comp[i]] = i;
+      }
+
+    const auto  &m          = prm.medium;
+    const double eps_g_star = prm.packed_void_fraction();
+    const double eps_g_min  = eps_g_star - prm.packing_tolerance;
+    // The algebraic Theta grows like 1/eps_m as eps_m -> 0 while the stress
+    // it gives vanishes; below this fraction the medium stress is zero, so
+    // that the empty freeboard gets neither infinite Theta nor viscosity.
+    constexpr double kinetic_theory_dilute_limit = 1e-4;
+
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const typename DoFHandler<dim>::active_cell_iterator vcell(
+            &tria, cell->level(), cell->index(), &dof_velocity);
+          fv_s.reinit(cell);
+          fv_v.reinit(vcell);
+          cell->get_dof_indices(dofs_s);
+          vcell->get_dof_indices(dofs_v);
+          fv_s.get_function_values(eps_m, e_q);
+          fv_s.get_function_values(sources.eps_p, ep_q);
+          fv_v[gas].get_function_values(u, ug_q);
+          fv_v[medium].get_function_values(u, um_q);
+          fv_v[gas].get_function_gradients(u, gug_q);
+          fv_v[medium].get_function_gradients(u, gum_q);
+
+          cell_matrix = 0.;
+          conv_g      = 0.;
+          conv_m      = 0.;
+          cell_rhs    = 0.;
+          for (auto *l : {&l_vol, &l_ag, &l_am, &l_drag, &l_th, &l_pk})
+            *l = 0.;
+
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double JxW   = fv_s.JxW(q);
+              const double em    = std::clamp(e_q[q], 0., 1.);
+              const double e_eff = std::max(em, prm.dilute_limit);
+              const double eg    = std::max(1. - em - ep_q[q], eps_g_min);
+              const double beta  = closures::gidaspow_beta(
+                eg, e_eff, (ug_q[q] - um_q[q]).norm(), m.diameter, prm.gas,
+                prm.drag_switch);
+
+              const double g0 = closures::radial_distribution_function(em, m);
+              double theta_q = 0., p_kin = 0., mu_m = 0., lambda_m = 0.;
+              if (em < kinetic_theory_dilute_limit)
+                ; // no medium stress in the freeboard (see below)
+              else if (prm.granular_temperature_model ==
+                       GranularTemperatureModel::algebraic)
+                {
+                  const auto s = closures::algebraic_granular_temperature<dim>(
+                    em, g0, gum_q[q], m);
+                  theta_q  = s.theta;
+                  p_kin    = s.p_kin;
+                  mu_m     = s.mu;
+                  lambda_m = s.lambda;
+                }
+              else
+                {
+                  theta_q = prm.constant_granular_temperature;
+                  p_kin   = closures::lun_granular_pressure(em, theta_q, g0, m);
+                  const auto c =
+                    closures::lun_transport_coefficients(em, theta_q, g0, beta, m);
+                  mu_m     = em > 0. ? c.mu : 0.;
+                  lambda_m = em > 0. ? c.lambda : 0.;
+                }
+              const double mu_fr = closures::schaeffer_frictional_viscosity(
+                closures::frictional_pressure(1. - em - ep_q[q], eps_g_star),
+                closures::deviatoric_strain_rate_invariant<dim>(gum_q[q]),
+                prm.friction_angle);
+              const double mu_g     = eg * prm.gas.viscosity;
+              const double lambda_g = -2. / 3. * mu_g;
+              mu_m += mu_fr;
+
+
+              for (unsigned int v = 0; v < n_s; ++v)
+                {
+                  const double phi = fv_s.shape_value(v, q);
+                  l_vol[v] += phi * JxW;
+                  l_ag[v] += eg * prm.gas.density * phi * JxW / dt;
+                  l_am[v] += e_eff * m.density * phi * JxW / dt;
+                  l_drag[v] += beta * phi * JxW;
+                  l_th[v] += theta_q * phi * JxW;
+                  l_pk[v] += p_kin * phi * JxW;
+                  for (unsigned int w = 0; w < n_s; ++w)
+                    {
+                      const Tensor<1, dim> grad_w = fv_s.shape_grad(w, q);
+                      conv_g(v, w) +=
+                        phi * eg * prm.gas.density * (ug_q[q] * grad_w) * JxW;
+                      conv_m(v, w) +=
+                        phi * e_eff * m.density * (um_q[q] * grad_w) * JxW;
+                    }
+                }
+
+              for (unsigned int i = 0; i < n_v; ++i)
+                {
+                  const bool is_gas = comp[i] < dim;
+                  sym[i] = is_gas ? fv_v[gas].symmetric_gradient(i, q) :
+                                    fv_v[medium].symmetric_gradient(i, q);
+                  div[i] = is_gas ? fv_v[gas].divergence(i, q) :
+                                    fv_v[medium].divergence(i, q);
+                }
+              for (unsigned int i = 0; i < n_v; ++i)
+                for (unsigned int j = 0; j < n_v; ++j)
+                  if ((comp[i] < dim) == (comp[j] < dim))
+                    {
+                      const bool is_gas = comp[i] < dim;
+                      cell_matrix(i, j) +=
+                        (2. * (is_gas ? mu_g : mu_m) * (sym[i] * sym[j]) +
+                         (is_gas ? lambda_g : lambda_m) * div[i] * div[j]) *
+                        JxW;
+                    }
+            }
+
+          add_graph_viscosity(conv_g);
+          add_graph_viscosity(conv_m);
+          for (unsigned int i = 0; i < n_v; ++i)
+            {
+              const bool         is_gas = comp[i] < dim;
+              const unsigned int v      = vertex[i];
+              for (unsigned int w = 0; w < n_s; ++w)
+                cell_matrix(i, local_dof[w][comp[i]]) +=
+                  is_gas ? conv_g(v, w) : conv_m(v, w);
+              // Lumped inertia, drag (implicit in both phases), particles.
+              const double inertia = is_gas ? l_ag[v] : l_am[v];
+              const double particle_coefficient =
+                (is_gas ? sources.drag_coefficient_gas(dofs_s[v]) :
+                          sources.drag_coefficient_medium(dofs_s[v])) *
+                l_vol[v];
+              cell_matrix(i, i) += inertia + l_drag[v] + particle_coefficient;
+              cell_matrix(i, local_dof[v][(comp[i] + dim) % (2 * dim)]) -= l_drag[v];
+              cell_rhs(i) += inertia * u_old(dofs_v[i]) +
+                             sources.drag_force(dofs_v[i]) * l_vol[v];
+            }
+          constraints_v.distribute_local_to_global(cell_matrix, cell_rhs, dofs_v,
+                                                   matrix_v, rhs);
+          constraints_s.distribute_local_to_global(l_vol, dofs_s, vol);
+          constraints_s.distribute_local_to_global(l_ag, dofs_s, a_g);
+          constraints_s.distribute_local_to_global(l_am, dofs_s, a_m);
+          constraints_s.distribute_local_to_global(l_drag, dofs_s, drag);
+          constraints_s.distribute_local_to_global(l_th, dofs_s, th);
+          constraints_s.distribute_local_to_global(l_pk, dofs_s, pk);
+        }
+    matrix_v.compress(VectorOperation::add);
+    rhs.compress(VectorOperation::add);
+    for (Vector *v : {&vol, &a_g, &a_m, &drag, &th, &pk})
+      v->compress(VectorOperation::add);
+
+    // Nodal values per unit volume (hanging nodes interpolated).
+    Vector n_ag(owned_s, comm), n_am(owned_s, comm), n_beta(owned_s, comm),
+      n_th(owned_s, comm), n_pk(owned_s, comm), n_vol(owned_s, comm);
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          const double V = vol(i);
+          n_vol(i)  = V;
+          n_ag(i)   = a_g(i) / V;
+          n_am(i)   = a_m(i) / V;
+          n_beta(i) = drag(i) / V;
+          n_th(i)   = th(i) / V;
+          n_pk(i)   = pk(i) / V;
+        }
+    for (Vector *v : {&n_ag, &n_am, &n_beta, &n_th, &n_pk, &n_vol})
+      {
+        v->compress(VectorOperation::insert);
+        constraints_s.distribute(*v);
+      }
+    lumped_volume  = n_vol;
+    inertia_gas    = n_ag;
+    inertia_medium = n_am;
+    beta_gm        = n_beta;
+    theta          = n_th;
+    p_kinetic      = n_pk;
+
+    momentum_rhs_fixed = rhs;
+    momentum_preconditioner.initialize(matrix_v);
+  }
+
+  // Right side of the momentum predictor: the fixed part plus the pressure,
+  // solid-pressure and gravity forces of the current iterate.
+  template <int dim>
+  unsigned int
+  TwoFluidSolver<dim>::solve_momentum_predictor()
+  {
+    TimerOutput::Scope t(timer, "continuum: momentum");
+    Vector rhs(momentum_rhs_fixed);
+    const QGauss<dim> quad(2);
+    FEValues<dim>     fv_s(mapping, fe_scalar, quad,
+                       update_values | update_gradients | update_JxW_values);
+    const unsigned int n_v = fe_velocity.n_dofs_per_cell();
+    const unsigned int n_q = quad.size();
+    dealii::Vector<double>               cell_rhs(n_v);
+    std::vector<types::global_dof_index> dofs_v(n_v);
+    std::vector<double>                  e_q(n_q), ep_q(n_q);
+    std::vector<Tensor<1, dim>>          gp_q(n_q), gpm_q(n_q);
+    const double eps_g_min = prm.packed_void_fraction() - prm.packing_tolerance;
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const typename DoFHandler<dim>::active_cell_iterator vcell(
+            &tria, cell->level(), cell->index(), &dof_velocity);
+          fv_s.reinit(cell);
+          vcell->get_dof_indices(dofs_v);
+          fv_s.get_function_values(eps_m, e_q);
+          fv_s.get_function_values(sources.eps_p, ep_q);
+          fv_s.get_function_gradients(p, gp_q);
+          fv_s.get_function_gradients(solid_pressure, gpm_q);
+          cell_rhs = 0.;
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double em    = std::clamp(e_q[q], 0., 1.);
+              const double e_eff = std::max(em, prm.dilute_limit);
+              const double eg    = std::max(1. - em - ep_q[q], eps_g_min);
+              for (unsigned int i = 0; i < n_v; ++i)
+                {
+                  const auto [c, v] = fe_velocity.system_to_component_index(i);
+                  const unsigned int a   = c % dim;
+                  const double       phi = fv_s.shape_value(v, q) * fv_s.JxW(q);
+                  cell_rhs(i) +=
+                    phi * (c < dim ? eg * (prm.gas.density * gravity[a] - gp_q[q][a]) :
+                                     e_eff * (prm.medium.density * gravity[a] -
+                                              gp_q[q][a]) -
+                                       gpm_q[q][a]);
+                }
+            }
+          constraints_v.distribute_local_to_global(cell_rhs, dofs_v, rhs);
+        }
+    rhs.compress(VectorOperation::add);
+
+    Vector solution(owned_v, comm);
+    solution = u;
+    const unsigned int its = solve_gmres(matrix_v, solution, rhs,
+                                         momentum_preconditioner,
+                                         prm.linear_tolerance);
+    constraints_v.distribute(solution);
+    u = solution;
+    return its;
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::assemble_pressure_matrix()
+  {
+    TimerOutput::Scope t(timer, "continuum: pressure matrix");
+    // Partial elimination of the drag per node (NUMERICS.md appendix).
+    Vector n_dg(owned_s, comm), n_dm(owned_s, comm), n_amm(owned_s, comm);
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          const double em    = std::max(double(eps_m(i)), prm.dilute_limit);
+          const double eg    = 1. - eps_m(i) - sources.eps_p(i);
+          const double beta  = beta_gm(i);
+          const double a_gg  = inertia_gas(i) + beta + sources.drag_coefficient_gas(i);
+          const double a_mm  = inertia_medium(i) + beta + sources.drag_coefficient_medium(i);
+          const double det   = a_gg * a_mm - beta * beta;
+          // A phase whose velocity is prescribed at the node (inlet, walls)
+          // does not respond to the pressure there.
+          const auto &vd    = node_velocity_dofs[relevant_s.index_within_set(i)];
+          const auto  fixed = [&](const unsigned int first) {
+            for (unsigned int a = 0; a < dim; ++a)
+              if (!constraints_v.is_constrained(vd[first + a]) ||
+                  constraints_vh.is_constrained(vd[first + a]))
+                return false;
+            return true;
+          };
+          n_dg(i)  = fixed(0) ? 0. : (a_mm * eg + beta * em) / det;
+          n_dm(i)  = fixed(dim) ? 0. : (beta * eg + a_gg * em) / det;
+          n_amm(i) = a_mm;
+        }
+    for (Vector *v : {&n_dg, &n_dm, &n_amm})
+      {
+        v->compress(VectorOperation::insert);
+        constraints_s.distribute(*v);
+      }
+    correction_gas    = n_dg;
+    correction_medium = n_dm;
+    medium_diagonal   = n_amm;
+
+    matrix_p = 0.;
+    const QGauss<dim> quad(2);
+    FEValues<dim>     fv_s(mapping, fe_scalar, quad,
+                       update_values | update_gradients | update_JxW_values);
+    const unsigned int n_s = fe_scalar.n_dofs_per_cell(), n_q = quad.size();
+    FullMatrix<double> cell_matrix(n_s, n_s);
+    std::vector<types::global_dof_index> dofs_s(n_s);
+    std::vector<double> e_q(n_q), ep_q(n_q), dg_q(n_q), dm_q(n_q);
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fv_s.reinit(cell);
+          cell->get_dof_indices(dofs_s);
+          fv_s.get_function_values(eps_m, e_q);
+          fv_s.get_function_values(sources.eps_p, ep_q);
+          fv_s.get_function_values(correction_gas, dg_q);
+          fv_s.get_function_values(correction_medium, dm_q);
+          cell_matrix = 0.;
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double K = (1. - e_q[q] - ep_q[q]) * dg_q[q] + e_q[q] * dm_q[q];
+              for (unsigned int i = 0; i < n_s; ++i)
+                for (unsigned int j = 0; j < n_s; ++j)
+                  cell_matrix(i, j) += K * (fv_s.shape_grad(i, q) * fv_s.shape_grad(j, q)) *
+                                       fv_s.JxW(q);
+            }
+          constraints_p.distribute_local_to_global(cell_matrix, dofs_s, matrix_p);
+        }
+    matrix_p.compress(VectorOperation::add);
+    TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+    amg_data.elliptic = true;
+    pressure_preconditioner.initialize(matrix_p, amg_data);
+  }
+
+  template <int dim>
+  unsigned int
+  TwoFluidSolver<dim>::solve_pressure_correction(const double dt)
+  {
+    TimerOutput::Scope t(timer, "continuum: pressure");
+    Vector rhs(owned_s, comm);
+    const QGauss<dim>     quad(2);
+    const QGauss<dim - 1> face_quad(2);
+    FEValues<dim>         fv_s(mapping, fe_scalar, quad,
+                       update_values | update_gradients | update_JxW_values);
+    FEValues<dim>         fv_v(mapping, fe_velocity, quad, update_values);
+    FEFaceValues<dim>     ffv(mapping, fe_scalar, face_quad, update_values | update_JxW_values);
+    const FEValuesExtractors::Vector gas(0), medium(dim);
+    const unsigned int n_s = fe_scalar.n_dofs_per_cell(), n_q = quad.size();
+    dealii::Vector<double> cell_rhs(n_s);
+    std::vector<types::global_dof_index> dofs_s(n_s);
+    std::vector<double> e_q(n_q), ep_q(n_q), dg_q(n_q), dm_q(n_q), ep_old_q(n_q);
+    std::vector<Tensor<1, dim>> ug_q(n_q), um_q(n_q), gp_q(n_q), Gp_q(n_q);
+    // The flux of the constraint is eps_g u_g + eps_m u_m + K (G p - grad p)
+    // with G p the nodal (lumped) gradient: the velocities respond to G p,
+    // the constraint to grad p, and their difference, of order h^2 grad^3 p,
+    // removes the checkerboard modes of equal-order pressure (a projection
+    // stabilisation in the spirit of Rhie & Chow 1983 and Codina 2000).
+    const Vector nodal_grad_p = nodal_gradient(p);
+
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const typename DoFHandler<dim>::active_cell_iterator vcell(
+            &tria, cell->level(), cell->index(), &dof_velocity);
+          fv_s.reinit(cell);
+          fv_v.reinit(vcell);
+          cell->get_dof_indices(dofs_s);
+          fv_s.get_function_gradients(p, gp_q);
+          fv_v[gas].get_function_values(nodal_grad_p, Gp_q);
+          fv_s.get_function_values(eps_m, e_q);
+          fv_s.get_function_values(sources.eps_p, ep_q);
+          fv_s.get_function_values(sources.eps_p_old, ep_old_q);
+          fv_s.get_function_values(correction_gas, dg_q);
+          fv_s.get_function_values(correction_medium, dm_q);
+          fv_v[gas].get_function_values(u, ug_q);
+          fv_v[medium].get_function_values(u, um_q);
+          cell_rhs = 0.;
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double em = e_q[q], eg = 1. - e_q[q] - ep_q[q];
+              const double K  = eg * dg_q[q] + em * dm_q[q];
+              const Tensor<1, dim> flux =
+                eg * ug_q[q] + em * um_q[q] + K * (Gp_q[q] - gp_q[q]);
+              const double         source = -(ep_q[q] - ep_old_q[q]) / dt;
+              const double         JxW    = fv_s.JxW(q);
+              for (unsigned int i = 0; i < n_s; ++i)
+                cell_rhs(i) += (flux * fv_s.shape_grad(i, q) +
+                                source * fv_s.shape_value(i, q)) *
+                               JxW;
+            }
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == boundary_id::inlet)
+              {
+                ffv.reinit(cell, f);
+                for (unsigned int q = 0; q < face_quad.size(); ++q)
+                  for (unsigned int i = 0; i < n_s; ++i)
+                    cell_rhs(i) += prm.inlet_superficial_velocity *
+                                   ffv.shape_value(i, q) * ffv.JxW(q);
+              }
+          constraints_p.distribute_local_to_global(cell_rhs, dofs_s, rhs);
+        }
+    rhs.compress(VectorOperation::add);
+
+    Vector        solution(owned_s, comm);
+    SolverControl control(1000, std::max(prm.linear_tolerance * rhs.l2_norm(), 1e-300));
+    SolverCG<Vector> cg(control);
+    cg.solve(matrix_p, solution, rhs, pressure_preconditioner);
+    constraints_p.distribute(solution);
+    pressure_correction = solution;
+
+    Vector new_p(owned_s, comm);
+    new_p = p;
+    new_p += solution;
+    p = new_p;
+    return control.last_step();
+  }
+
+  template <int dim>
+  typename TwoFluidSolver<dim>::Vector
+  TwoFluidSolver<dim>::nodal_gradient(const Vector &f) const
+  {
+    Vector grad;
+    grad.reinit(owned_v, relevant_v, comm, /*vector_writable=*/true);
+    const QGauss<dim> quad(2);
+    FEValues<dim>     fv_s(mapping, fe_scalar, quad,
+                       update_values | update_gradients | update_JxW_values);
+    const unsigned int n_v = fe_velocity.n_dofs_per_cell(), n_q = quad.size();
+    std::vector<types::global_dof_index> dofs_v(n_v);
+    std::vector<Tensor<1, dim>>          gf_q(n_q);
+    dealii::Vector<double>               local(n_v);
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const typename DoFHandler<dim>::active_cell_iterator vcell(
+            &tria, cell->level(), cell->index(), &dof_velocity);
+          fv_s.reinit(cell);
+          vcell->get_dof_indices(dofs_v);
+          fv_s.get_function_gradients(f, gf_q);
+          local = 0.;
+          for (unsigned int i = 0; i < n_v; ++i)
+            {
+              const auto ci = fe_velocity.system_to_component_index(i);
+              if (ci.first >= dim)
+                continue;
+              for (unsigned int q = 0; q < n_q; ++q)
+                local(i) += fv_s.shape_value(ci.second, q) * gf_q[q][ci.first] *
+                            fv_s.JxW(q);
+            }
+          constraints_vh.distribute_local_to_global(local, dofs_v, grad);
+        }
+    grad.compress(VectorOperation::add);
+
+    Vector nodal(owned_v, comm);
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+          for (unsigned int a = 0; a < dim; ++a)
+            nodal(vd[a]) = grad(vd[a]) / lumped_volume(i);
+        }
+    nodal.compress(VectorOperation::insert);
+    constraints_vh.distribute(nodal);
+    Vector result(owned_v, relevant_v, comm);
+    result = nodal;
+    return result;
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::correct_velocities()
+  {
+    TimerOutput::Scope t(timer, "continuum: pressure");
+    const Vector grad = nodal_gradient(pressure_correction);
+    Vector corrected(owned_v, comm);
+    corrected = u;
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+          for (unsigned int a = 0; a < dim; ++a)
+            {
+              const double g = grad(vd[a]);
+              corrected(vd[a]) -= correction_gas(i) * g;
+              corrected(vd[dim + a]) -= correction_medium(i) * g;
+            }
+        }
+    corrected.compress(VectorOperation::insert);
+    constraints_v.distribute(corrected);
+    u = corrected;
+  }
+
+  template <int dim>
+  unsigned int
+  TwoFluidSolver<dim>::transport_medium_fraction(const double dt)
+  {
+    TimerOutput::Scope t(timer, "continuum: eps_m transport");
+    // Implicit low-order transport, with the frictional pressure implicit
+    // in Newton form (MFIX's solids volume fraction correction, in FE
+    // form): the medium velocity of the new iterate is taken as
+    //   u_m - grad Pi(dP*/d eps (eps^{k+1} - eps^k)) / a_mm,
+    // with a_mm the lumped medium diagonal. The increment vanishes at
+    // convergence, so capping its stiffness only changes the path, not the
+    // result. Convection is upwinded (graph viscosity): the matrix is a
+    // Z-matrix with column sums >= m_i/dt, so the medium mass is conserved up
+    // to outlet outflow.
+    matrix_e = 0.;
+    Vector rhs(owned_s, comm);
+    const QGauss<dim>     quad(2);
+    const QGauss<dim - 1> face_quad(2);
+    FEValues<dim>         fv_s(mapping, fe_scalar, quad,
+                       update_values | update_gradients | update_JxW_values);
+    FEFaceValues<dim>     ffv(mapping, fe_scalar, face_quad,
+                          update_values | update_JxW_values | update_normal_vectors);
+    const unsigned int n_s = fe_scalar.n_dofs_per_cell(), n_q = quad.size();
+    FullMatrix<double>     cell_matrix(n_s, n_s);
+    dealii::Vector<double> cell_rhs(n_s);
+    std::vector<types::global_dof_index> dofs_s(n_s);
+    FullMatrix<double>     compaction(n_s, n_s);
+    dealii::Vector<double> stiffness(n_s), eps_local(n_s);
+    std::vector<Tensor<1, dim>> u_node(n_s);
+    std::vector<double> e_q(n_q);
+    const double eps_g_star = prm.packed_void_fraction();
+    // Largest compaction stiffness (dP*/d eps)/a_mm, in h^2/dt.
+    constexpr double compaction_stiffness_cap = 1e3;
+
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const typename DoFHandler<dim>::active_cell_iterator vcell(
+            &tria, cell->level(), cell->index(), &dof_velocity);
+          fv_s.reinit(cell);
+          cell->get_dof_indices(dofs_s);
+          fv_s.get_function_values(eps_m, e_q);
+          cell_matrix = 0.;
+          compaction  = 0.;
+          cell_rhs    = 0.;
+          const double stiffness_cap =
+            compaction_stiffness_cap * cell->diameter() * cell->diameter() / dt;
+          for (unsigned int j = 0; j < n_s; ++j)
+            {
+              const auto d = dofs_s[j];
+              stiffness[j] = std::min(
+                closures::frictional_pressure_derivative(
+                  1. - eps_m(d) - sources.eps_p(d), eps_g_star) /
+                  medium_diagonal(d),
+                stiffness_cap);
+              eps_local[j] = eps_m(d);
+              const auto &vd = node_velocity_dofs[relevant_s.index_within_set(d)];
+              for (unsigned int a = 0; a < dim; ++a)
+                u_node[j][a] = u(vd[dim + a]);
+            }
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double em  = std::max(e_q[q], 0.);
+              const double JxW = fv_s.JxW(q);
+              for (unsigned int i = 0; i < n_s; ++i)
+                {
+                  const Tensor<1, dim> gi = fv_s.shape_grad(i, q);
+                  for (unsigned int j = 0; j < n_s; ++j)
+                    {
+                      // Group FE (Fletcher 1983): the flux eps_m u_m is
+                      // interpolated from its nodal values, so a node
+                      // without medium carries none, whatever its u_m.
+                      cell_matrix(i, j) -=
+                        (gi * u_node[j]) * fv_s.shape_value(j, q) * JxW;
+                      compaction(i, j) +=
+                        em * stiffness[j] * (gi * fv_s.shape_grad(j, q)) * JxW;
+                    }
+                }
+            }
+          add_graph_viscosity(cell_matrix);
+          add_graph_viscosity(compaction);
+          cell_matrix.add(1., compaction);
+          compaction.vmult_add(cell_rhs, eps_local);
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == boundary_id::outlet)
+              {
+                ffv.reinit(cell, f);
+                for (unsigned int q = 0; q < face_quad.size(); ++q)
+                  for (unsigned int i = 0; i < n_s; ++i)
+                    cell_matrix(i, i) += std::max(u_node[i] * ffv.normal_vector(q), 0.) *
+                                         ffv.shape_value(i, q) * ffv.JxW(q);
+              }
+          for (unsigned int i = 0; i < n_s; ++i)
+            {
+              double m_i = 0.;
+              for (unsigned int q = 0; q < n_q; ++q)
+                m_i += fv_s.shape_value(i, q) * fv_s.JxW(q);
+              cell_matrix(i, i) += m_i / dt;
+              cell_rhs(i) += m_i / dt * eps_m_old(dofs_s[i]);
+            }
+          constraints_s.distribute_local_to_global(cell_matrix, cell_rhs, dofs_s,
+                                                   matrix_e, rhs);
+        }
+    matrix_e.compress(VectorOperation::add);
+    rhs.compress(VectorOperation::add);
+
+    TrilinosWrappers::PreconditionILU ilu;
+    ilu.initialize(matrix_e);
+    Vector solution(owned_s, comm);
+    solution = eps_m;
+    const unsigned int its =
+      solve_gmres(matrix_e, solution, rhs, ilu, prm.linear_tolerance);
+    clipped_mass_fraction = std::max(clipped_mass_fraction, clip_and_rescale(solution));
+    constraints_s.distribute(solution);
+    eps_m = solution;
+    return its;
+  }
+
+  // The Newton compaction increment can undershoot zero next to the bed
+  // surface (by ~1e-5); those values are set to zero and the positive ones
+  // scaled to restore the lumped mass sum_i m_i eps_i exactly. Returns the
+  // clipped mass relative to the total.
+  template <int dim>
+  double
+  TwoFluidSolver<dim>::clip_and_rescale(Vector &eps) const
+  {
+    double total = 0., negative = 0.;
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          const double m = lumped_volume(i) * eps(i);
+          total += m;
+          negative += std::min(m, 0.);
+        }
+    total    = Utilities::MPI::sum(total, comm);
+    negative = Utilities::MPI::sum(negative, comm);
+    if (negative == 0. || total <= 0.)
+      return 0.;
+    const double scale = total / (total - negative);
+    for (const auto i : owned_s)
+      eps(i) = std::max(double(eps(i)), 0.) * scale;
+    eps.compress(VectorOperation::insert);
+    return -negative / total;
+  }
+
+  template class TwoFluidSolver<2>;
+  template class TwoFluidSolver<3>;
+} // namespace flotsam::continuum
