@@ -20,6 +20,13 @@ namespace flotsam::continuum
                       "inlet, uniform over it [m/s].");
     prm.declare_entry("outlet pressure", "0", Patterns::Double(),
                       "Gauge pressure at the top outlet [Pa].");
+    prm.declare_entry("wall model", "no slip",
+                      Patterns::Selection("no slip|free slip"),
+                      "Gas velocity condition on the side walls. No slip is "
+                      "the reference; it is imposed at the wall nodes, so in "
+                      "a bed only a few cells wide it blocks a cell layer "
+                      "(the Darcy flow of a packed bed has no boundary "
+                      "layer of that size); free slip avoids that [-].");
     prm.leave_subsection();
 
     prm.enter_subsection("medium");
@@ -30,6 +37,14 @@ namespace flotsam::continuum
     prm.declare_entry("initial volume fraction", "0.6", Patterns::Double(0., 1.),
                       "Medium volume fraction of the static bed at the start, "
                       "below 'initial bed height' (zero above) [-].");
+    prm.declare_entry("initial perturbation", "0.01", Patterns::Double(0., 0.5),
+                      "Relative amplitude a of a pseudo-random lowering of "
+                      "the initial eps_m, eps_m = eps_0 (1 - a r) with r in "
+                      "[0, 1) a function of the node position (the same on "
+                      "any number of ranks). A perfectly uniform bed on a "
+                      "uniform inlet stays symmetric far longer than a real "
+                      "one, which has a distributor and packing that are not "
+                      "uniform [-].");
     prm.declare_entry("packed volume fraction", "0.6", Patterns::Double(0., 1.),
                       "eps_m,max = 1 - eps_g*: above it the frictional "
                       "pressure P* = 1e24 (eps_g* - eps_g)^10 Pa acts [-].");
@@ -65,10 +80,10 @@ namespace flotsam::continuum
                       "Outer (momentum, pressure, eps_m) iterations per time "
                       "step before the step is retried with half the time "
                       "step [-].");
-    prm.declare_entry("volume fraction tolerance", "1e-5", Patterns::Double(0.),
+    prm.declare_entry("volume fraction tolerance", "1e-4", Patterns::Double(0.),
                       "An outer iteration has converged when eps_m changes "
                       "by less than this at every node [-] ...");
-    prm.declare_entry("velocity tolerance", "1e-3", Patterns::Double(0.),
+    prm.declare_entry("velocity tolerance", "1e-2", Patterns::Double(0.),
                       "... and the velocities by less than this times the "
                       "largest of their magnitude and the inlet velocity [-].");
     prm.declare_entry("linear solver tolerance", "1e-10", Patterns::Double(0.),
@@ -93,6 +108,7 @@ namespace flotsam::continuum
     gas.viscosity              = prm.get_double("viscosity");
     inlet_superficial_velocity = prm.get_double("inlet superficial velocity");
     outlet_pressure            = prm.get_double("outlet pressure");
+    gas_wall_slip              = prm.get("wall model") == "free slip";
     prm.leave_subsection();
 
     prm.enter_subsection("medium");
@@ -101,6 +117,7 @@ namespace flotsam::continuum
     medium.restitution      = prm.get_double("restitution coefficient");
     medium.packing_fraction = prm.get_double("packed volume fraction");
     initial_volume_fraction = prm.get_double("initial volume fraction");
+    initial_perturbation    = prm.get_double("initial perturbation");
     static_bed_height       = prm.get_double("initial bed height");
     friction_angle = prm.get_double("angle of internal friction") * M_PI / 180.;
     granular_temperature_model =

@@ -23,6 +23,7 @@
 #include <flotsam/core/input_error.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 
 namespace flotsam::continuum
@@ -200,8 +201,10 @@ namespace flotsam::continuum
                       double       value         = 0.;
                       if (gas_component && inlet && axis == dim - 1)
                         value = prm.inlet_superficial_velocity / eps_g;
-                      if (!gas_component && !inlet &&
-                          prm.wall_model == MediumWallModel::free_slip)
+                      const bool slip =
+                        gas_component ? prm.gas_wall_slip :
+                                        prm.wall_model == MediumWallModel::free_slip;
+                      if (!inlet && slip)
                         fixed = (axis == normal_axis);
                       const types::global_dof_index dof = cell->vertex_dof_index(v, c);
                       if (fixed && !constraints_v.is_constrained(dof))
@@ -215,6 +218,27 @@ namespace flotsam::continuum
         }
     constraints_v.close();
   }
+
+  namespace
+  {
+    // A number in [0, 1) from a point: the same for the same node on any
+    // partition (a 64-bit mix of the coordinates in units of 1 um).
+    template <int dim>
+    double
+    position_hash(const Point<dim> &x)
+    {
+      std::uint64_t h = 0x9E3779B97F4A7C15ull;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          h ^= static_cast<std::uint64_t>(std::llround(x[d] * 1e6)) +
+               0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+          h ^= h >> 33;
+          h *= 0xff51afd7ed558ccdull;
+          h ^= h >> 33;
+        }
+      return (h >> 11) * 0x1.0p-53;
+    }
+  } // namespace
 
   template <int dim>
   void
@@ -231,7 +255,10 @@ namespace flotsam::continuum
     for (const auto i : owned_s)
       {
         const double y   = points.at(i)[dim - 1];
-        const double e   = (y <= H + 1e-9 * L) ? eps0 : 0.;
+        const double e   = (y <= H + 1e-9 * L) ?
+                             eps0 * (1. - prm.initial_perturbation *
+                                            position_hash(points.at(i))) :
+                             0.;
         owned_eps(i)     = e;
         // Static bed carried by the gas (fluidized state).
         owned_p(i) = prm.outlet_pressure +

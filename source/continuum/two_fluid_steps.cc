@@ -693,8 +693,9 @@ namespace flotsam::continuum
     ilu.initialize(matrix_e);
     Vector solution(owned_s, comm);
     solution = eps_m;
+    // The mass error of the step is the sum of the residual: solve tightly.
     const unsigned int its =
-      solve_gmres(matrix_e, solution, rhs, ilu, prm.linear_tolerance);
+      solve_gmres(matrix_e, solution, rhs, ilu, std::min(prm.linear_tolerance, 1e-13));
     clipped_mass_fraction = std::max(clipped_mass_fraction, clip_and_rescale(solution));
     constraints_s.distribute(solution);
     eps_m = solution;

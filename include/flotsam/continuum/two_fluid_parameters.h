@@ -31,9 +31,11 @@ namespace flotsam::continuum
     closures::GasProperties gas;
     double                  inlet_superficial_velocity;
     double                  outlet_pressure;
+    bool                    gas_wall_slip;
 
     closures::MediumProperties medium;
     double                     initial_volume_fraction;
+    double                     initial_perturbation;
     double                     static_bed_height;
     double                     friction_angle; // [rad]
     closures::DragSwitch       drag_switch;

@@ -99,6 +99,13 @@ namespace flotsam::continuum
     ContinuumDiagnostics
     diagnostics() const;
 
+    // The inlet gas flux of the following steps (velocity ramps) [m/s].
+    void
+    set_inlet_superficial_velocity(const double U)
+    {
+      prm.inlet_superficial_velocity = U;
+    }
+
     // Adds the output contract's fields (CASES.md) to data_out.
     void
     add_fields(dealii::DataOut<dim, dim> &data_out) const;
@@ -187,7 +194,7 @@ namespace flotsam::continuum
 
     const dealii::parallel::distributed::Triangulation<dim, dim> &tria;
     const dealii::Mapping<dim>                                   &mapping;
-    const TwoFluidParameters                                      prm;
+    TwoFluidParameters                                            prm;
     const BedGeometry                                             geometry;
     const dealii::Tensor<1, dim>                                  gravity;
     dealii::TimerOutput                                          &timer;

@@ -1,0 +1,151 @@
+// Shared set-up and checks of the continuum tests (not a test itself:
+// deal_ii_pickup_tests() only picks up NAME.cc files that have a
+// NAME.output next to them).
+#ifndef flotsam_tests_continuum_test_tools_h
+#define flotsam_tests_continuum_test_tools_h
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/fe/mapping_q.h>
+
+#include <flotsam/continuum/two_fluid_solver.h>
+#include <flotsam/core/parameters.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+namespace test
+{
+  inline unsigned int n_failed = 0;
+
+  inline std::ostream &
+  out()
+  {
+    static dealii::ConditionalOStream pcout(
+      std::cout, dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0);
+    return pcout.get_stream();
+  }
+
+  inline bool
+  root()
+  {
+    return dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  }
+
+  // |measured - reference| <= tolerance |reference|; prints both.
+  inline void
+  check_relative(const std::string &what,
+                 const double       measured,
+                 const double       reference,
+                 const double       tolerance,
+                 const int          digits = 4)
+  {
+    const double dev  = std::abs(measured - reference) / std::abs(reference);
+    const bool   pass = dev <= tolerance;
+    n_failed += pass ? 0 : 1;
+    if (root())
+      std::cout << what << ": measured " << std::setprecision(digits) << measured
+                << ", reference " << reference << ", tolerance "
+                << std::setprecision(2) << 100. * tolerance << " %: "
+                << (pass ? "PASS" : "FAIL") << std::endl;
+  }
+
+  // measured <= bound; prints whether it holds, not the value (which may
+  // be round-off).
+  inline void
+  check_below(const std::string &what, const double measured, const double bound)
+  {
+    const bool pass = measured <= bound;
+    n_failed += pass ? 0 : 1;
+    if (root())
+      std::cout << what << " <= " << bound << ": " << (pass ? "PASS" : "FAIL")
+                << std::endl;
+    if (!pass && root())
+      std::cout << "  (measured " << measured << ")" << std::endl;
+  }
+
+  inline int
+  exit_code()
+  {
+    if (root())
+      std::cout << (n_failed == 0 ? "all checks passed" : "CHECKS FAILED")
+                << std::endl;
+    return n_failed == 0 ? 0 : 1;
+  }
+
+  // A bed built from parameter-file text (CASES.md sections), its mesh and
+  // the two-fluid solver; time stepping with the CFL limit and retries as
+  // in the application.
+  template <int dim>
+  struct ContinuumBed
+  {
+    flotsam::Parameters                                    prm;
+    dealii::parallel::distributed::Triangulation<dim, dim> tria;
+    dealii::MappingQ<dim>                                  mapping;
+    dealii::TimerOutput                                    timer;
+    std::unique_ptr<flotsam::continuum::TwoFluidSolver<dim>> solver;
+    double time = 0., dt;
+    unsigned int n_steps = 0, n_rejected = 0;
+
+    explicit ContinuumBed(const std::string &parameters)
+      : tria(MPI_COMM_WORLD)
+      , mapping(1)
+      , timer(MPI_COMM_WORLD, std::cout, dealii::TimerOutput::never,
+              dealii::TimerOutput::wall_times)
+    {
+      dealii::ParameterHandler handler;
+      flotsam::Parameters::declare_parameters(handler);
+      handler.parse_input_from_string(parameters);
+      prm.parse_parameters(handler);
+      prm.geometry.create_mesh(tria);
+      solver = std::make_unique<flotsam::continuum::TwoFluidSolver<dim>>(
+        tria, mapping, prm.fluid, prm.geometry,
+        prm.control.template gravity<dim>(), timer);
+      solver->setup();
+      dt = prm.control.initial_time_step;
+    }
+
+    // Advance to t_end; calls observe() after every accepted step.
+    template <typename Observer>
+    void
+    run_to(const double t_end, Observer observe)
+    {
+      while (time < t_end * (1. - 1e-12))
+        {
+          double step = std::min({dt, solver->stable_time_step(prm.control.cfl),
+                                  t_end - time, prm.control.maximum_time_step});
+          while (true)
+            {
+              const auto report = solver->advance(step);
+              if (report.accepted)
+                break;
+              ++n_rejected;
+              step *= 0.5;
+              AssertThrow(step >= prm.control.minimum_time_step,
+                          dealii::ExcMessage(report.failure));
+            }
+          time += step;
+          ++n_steps;
+          dt = std::min(1.2 * step, prm.control.maximum_time_step);
+          observe();
+        }
+    }
+
+    void
+    run_to(const double t_end)
+    {
+      run_to(t_end, [] {});
+    }
+  };
+} // namespace test
+
+#endif
