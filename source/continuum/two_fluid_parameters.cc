@@ -37,7 +37,7 @@ namespace flotsam::continuum
     prm.declare_entry("initial volume fraction", "0.6", Patterns::Double(0., 1.),
                       "Medium volume fraction of the static bed at the start, "
                       "below 'initial bed height' (zero above) [-].");
-    prm.declare_entry("initial perturbation", "0.01", Patterns::Double(0., 0.5),
+    prm.declare_entry("initial perturbation", "0.05", Patterns::Double(0., 0.5),
                       "Relative amplitude a of a pseudo-random lowering of "
                       "the initial eps_m, eps_m = eps_0 (1 - a r) with r in "
                       "[0, 1) a function of the node position (the same on "

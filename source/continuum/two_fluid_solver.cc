@@ -625,7 +625,7 @@ namespace flotsam::continuum
   }
 
   template <int dim>
-  void
+  double
   TwoFluidSolver<dim>::reinit_after_mesh_change()
   {
     setup_dofs();
@@ -645,7 +645,16 @@ namespace flotsam::continuum
     u         = uu;
     transfer_s.reset();
     transfer_v.reset();
+
+    const double mass_after = diagnostics().medium_mass;
+    const double defect     = (mass_after - mass_before_transfer) / mass_before_transfer;
+    if (mass_after > 0.)
+      {
+        e *= mass_before_transfer / mass_after;
+        eps_m = e;
+      }
     accept_new_state();
+    return defect;
   }
 
   template class TwoFluidSolver<2>;

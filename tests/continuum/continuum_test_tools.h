@@ -27,12 +27,14 @@ namespace test
 {
   inline unsigned int n_failed = 0;
 
+  // std::cout on rank 0, a sink elsewhere.
   inline std::ostream &
   out()
   {
-    static dealii::ConditionalOStream pcout(
-      std::cout, dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0);
-    return pcout.get_stream();
+    static std::ostringstream sink;
+    sink.str("");
+    return dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0 ? std::cout :
+                                                                          sink;
   }
 
   inline bool
@@ -71,6 +73,21 @@ namespace test
                 << std::endl;
     if (!pass && root())
       std::cout << "  (measured " << measured << ")" << std::endl;
+  }
+
+  // measured >= bound, printing the measured value.
+  inline void
+  check_above(const std::string &what,
+              const double       measured,
+              const double       bound,
+              const int          digits = 4)
+  {
+    const bool pass = measured >= bound;
+    n_failed += pass ? 0 : 1;
+    if (root())
+      std::cout << what << ": measured " << std::setprecision(digits) << measured
+                << ", must be >= " << bound << ": " << (pass ? "PASS" : "FAIL")
+                << std::endl;
   }
 
   inline int

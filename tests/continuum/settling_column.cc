@@ -2,7 +2,7 @@
 // still gas (no inflow) settles into a packed bed. Checked: eps_m stays in
 // [0, eps_max + 0.02] at every step, the medium mass is conserved to 1e-10
 // relative, and the packed height equals initial mass / (rho_m eps_max W)
-// within one cell.
+// within one cell. The MPI variant gives the same output on 2 ranks.
 
 #include "continuum_test_tools.h"
 
@@ -36,6 +36,14 @@ main(int argc, char **argv)
   const auto   start = bed.solver->diagnostics();
   double       eps_min = start.eps_m_min, eps_max = start.eps_m_max, drift = 0.;
   const double cell    = bed.prm.geometry.height / bed.prm.geometry.cells[1];
+  // The same output on 1 and 2 ranks (settling_column.mpirun=2.output):
+  // the bed surface on the way down, to 4 digits.
+  for (const double t : {0.05, 0.1, 0.2})
+    {
+      bed.run_to(t);
+      test::out() << "t = " << t << " s: bed height " << std::setprecision(4)
+                  << bed.solver->diagnostics().bed_height << " m" << std::endl;
+    }
   bed.run_to(0.8, [&] {
     const auto d = bed.solver->diagnostics();
     eps_min      = std::min(eps_min, d.eps_m_min);

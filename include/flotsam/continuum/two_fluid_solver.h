@@ -117,7 +117,10 @@ namespace flotsam::continuum
                                            unsigned int maximum_level) const;
     void
     prepare_for_mesh_change();
-    void
+    // Interpolation onto coarser cells does not conserve the medium mass;
+    // the fraction is rescaled to the mass before the change, and the
+    // relative defect that was corrected is returned.
+    double
     reinit_after_mesh_change();
 
     // Nodal values, as from a lumped L2 projection of the kernel sums.
