@@ -277,7 +277,7 @@ namespace flotsam::continuum
     sources.eps_p_old = 0.;
     build_velocity_constraints();
     constraints_v.distribute(owned_u);
-    constraints_p.distribute(owned_p);
+    constraints_s.distribute(owned_p);
     u = owned_u;
     p = owned_p;
     theta = 0.;
@@ -371,6 +371,11 @@ namespace flotsam::continuum
           {
             report.failure = "a linear solver did not converge (" +
                              std::to_string(e.last_step) + " iterations)";
+            break;
+          }
+        catch (const std::exception &e)
+          {
+            report.failure = std::string("a linear solver failed: ") + e.what();
             break;
           }
 
@@ -509,7 +514,10 @@ namespace flotsam::continuum
     double previous        = bin_volume[0] > 0. ? bin_eps[0] / bin_volume[0] : 0.;
     for (unsigned int b = 0; b < n_bins; ++b)
       {
-        const double mean = bin_volume[b] > 0. ? bin_eps[b] / bin_volume[b] : 0.;
+        // Coarse cells leave bins between their quadrature points empty.
+        if (bin_volume[b] == 0.)
+          continue;
+        const double mean = bin_eps[b] / bin_volume[b];
         const double y    = (b + 0.5) * geometry.height / n_bins;
         if (mean < threshold)
           {
@@ -531,7 +539,8 @@ namespace flotsam::continuum
     double found = 0., value = 0.;
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned() && cell->at_boundary() &&
-          cell->point_inside(centre))
+          GeometryInfo<dim>::is_inside_unit_cell(
+            mapping.transform_real_to_unit_cell(cell, centre), 1e-10))
         {
           const Point<dim> ref = mapping.transform_real_to_unit_cell(cell, centre);
           dealii::Vector<double> local(fe_scalar.n_dofs_per_cell());
@@ -542,6 +551,7 @@ namespace flotsam::continuum
           break;
         }
     found = Utilities::MPI::sum(found, comm);
+    AssertThrow(found > 0., ExcMessage("no cell holds the bottom centre"));
     value = Utilities::MPI::sum(value, comm);
     result.p_bottom_centre = value / std::max(found, 1.) - prm.outlet_pressure;
 
@@ -647,7 +657,10 @@ namespace flotsam::continuum
     transfer_v.reset();
 
     const double mass_after = diagnostics().medium_mass;
-    const double defect     = (mass_after - mass_before_transfer) / mass_before_transfer;
+    const double defect =
+      mass_before_transfer > 0. ?
+        (mass_after - mass_before_transfer) / mass_before_transfer :
+        0.;
     if (mass_after > 0.)
       {
         e *= mass_before_transfer / mass_after;

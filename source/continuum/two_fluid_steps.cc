@@ -663,19 +663,25 @@ namespace flotsam::continuum
           add_graph_viscosity(compaction);
           cell_matrix.add(1., compaction);
           compaction.vmult_add(cell_rhs, eps_local);
-          for (unsigned int i = 0; i < n_s; ++i)
-            {
-              double m_i = 0.;
-              for (unsigned int q = 0; q < n_q; ++q)
-                m_i += fv_s.shape_value(i, q) * fv_s.JxW(q);
-              cell_matrix(i, i) += m_i / dt;
-              cell_rhs(i) += m_i / dt * eps_m_old(dofs_s[i]);
-            }
           constraints_s.distribute_local_to_global(cell_matrix, cell_rhs, dofs_s,
                                                    matrix_e, rhs);
         }
     matrix_e.compress(VectorOperation::add);
     rhs.compress(VectorOperation::add);
+    // The lumped mass goes in after the hanging-node condensation: condensed
+    // per cell it would couple the two parents of a hanging node with a
+    // positive entry and break the M-matrix property.
+    // (Constrained rows get a positive diagonal too; their value is
+    // overwritten by the constraint afterwards.)
+    for (const auto i : owned_s)
+      {
+        const double m_i = lumped_volume(i) / dt;
+        matrix_e.add(i, i, m_i);
+        if (!constraints_s.is_constrained(i))
+          rhs(i) += m_i * eps_m_old(i);
+      }
+    matrix_e.compress(VectorOperation::add);
+    rhs.compress(VectorOperation::insert);
 
     TrilinosWrappers::PreconditionILU ilu;
     ilu.initialize(matrix_e);
