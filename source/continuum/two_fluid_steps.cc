@@ -573,8 +573,8 @@ namespace flotsam::continuum
           for (unsigned int a = 0; a < dim; ++a)
             {
               const double g = grad(vd[a]);
-              corrected(vd[a]) -= correction_gas(i) * g;
-              corrected(vd[dim + a]) -= correction_medium(i) * g;
+              corrected(vd[a]) = u(vd[a]) - correction_gas(i) * g;
+              corrected(vd[dim + a]) = u(vd[dim + a]) - correction_medium(i) * g;
             }
         }
     corrected.compress(VectorOperation::insert);
@@ -681,7 +681,7 @@ namespace flotsam::continuum
           rhs(i) += m_i * eps_m_old(i);
       }
     matrix_e.compress(VectorOperation::add);
-    rhs.compress(VectorOperation::insert);
+    rhs.compress(VectorOperation::add);
 
     TrilinosWrappers::PreconditionILU ilu;
     ilu.initialize(matrix_e);

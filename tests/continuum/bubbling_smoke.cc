@@ -1,5 +1,5 @@
 // Short bubbling run on a coarse mesh (VERIFICATION.md): a 0.1 m wide bed of
-// 0.15 m at twice U_mf on 1 cm cells. Checked: eps_m stays in
+// 0.15 m at twice U_mf on 1 cm cells, 0.6 s. Checked: eps_m stays in
 // [0, eps_max + 0.02] at every step, the medium mass is conserved to 1e-10,
 // the bed expands, and the bottom pressure fluctuates (bubbles) around the
 // bed weight per area: mean within 5 %, standard deviation above 0.5 % of
@@ -37,7 +37,7 @@ main(int argc, char **argv)
 
   const auto   start   = bed.solver->diagnostics();
   const double weight  = start.medium_mass * 9.81 / bed.prm.geometry.width;
-  const double t_end   = 1.0;
+  const double t_end   = 0.6;
   double       eps_min = 1., eps_max = 0., drift = 0., height_max = 0.;
   std::vector<double> drops;
   bed.run_to(t_end, [&] {

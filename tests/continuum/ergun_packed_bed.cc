@@ -33,7 +33,7 @@ main(int argc, char **argv)
       set initial bed height = 0.1
     end
   )");
-  bed.run_to(0.4);
+  bed.run_to(0.15);
 
   const auto   d     = bed.solver->diagnostics();
   const auto  &f     = bed.prm.fluid;

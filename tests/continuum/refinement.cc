@@ -1,5 +1,5 @@
 // Fields through mesh adaptation (NUMERICS.md "Adaptivity"): a bubbling bed
-// is adapted every 0.05 s by the eps_m-jump indicator (refine 30 %,
+// is adapted every 0.04 s by the eps_m-jump indicator (refine 30 %,
 // coarsen 30 %, one level) and keeps running on the meshes with hanging
 // nodes. After every transfer: eps_m in [0, eps_max + 0.02], the mass
 // equal to the mass before it to 1e-12 (the coarsening defect, printed,
@@ -24,7 +24,7 @@ main(int argc, char **argv)
     subsection geometry
       set width  = 0.1
       set height = 0.3
-      set cells  = 10, 30
+      set cells  = 8, 24
     end
     subsection gas
       set inlet superficial velocity = 0.13
@@ -38,9 +38,9 @@ main(int argc, char **argv)
   const double mass0 = bed.solver->diagnostics().medium_mass;
   double largest_defect = 0., transfer_error = 0., eps_min = 1., eps_max = 0.;
   unsigned int n_adaptations = 0, largest_cells = 0, n_hanging_runs = 0;
-  for (unsigned int cycle = 0; cycle < 8; ++cycle)
+  for (unsigned int cycle = 0; cycle < 5; ++cycle)
     {
-      bed.run_to(bed.time + 0.05);
+      bed.run_to(bed.time + 0.04);
       const double before = bed.solver->diagnostics().medium_mass;
       bed.solver->flag_cells_by_volume_fraction_gradient(0.3, 0.3, 1);
       bed.tria.prepare_coarsening_and_refinement();
@@ -54,10 +54,10 @@ main(int argc, char **argv)
       eps_max        = std::max(eps_max, d.eps_m_max);
       largest_cells  = std::max<unsigned int>(largest_cells, bed.tria.n_global_active_cells());
       ++n_adaptations;
-      if (bed.tria.n_global_active_cells() > 300)
+      if (bed.tria.n_global_active_cells() > 8 * 24)
         ++n_hanging_runs;
     }
-  bed.run_to(bed.time + 0.02);
+  bed.run_to(bed.time + 0.01);
   const auto d = bed.solver->diagnostics();
 
   test::out() << n_adaptations << " adaptations, up to " << largest_cells

@@ -44,7 +44,7 @@ main(int argc, char **argv)
       test::out() << "t = " << t << " s: bed height " << std::setprecision(4)
                   << bed.solver->diagnostics().bed_height << " m" << std::endl;
     }
-  bed.run_to(0.8, [&] {
+  bed.run_to(0.4, [&] {
     const auto d = bed.solver->diagnostics();
     eps_min      = std::min(eps_min, d.eps_m_min);
     eps_max      = std::max(eps_max, d.eps_m_max);

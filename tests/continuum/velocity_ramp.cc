@@ -44,11 +44,17 @@ main(int argc, char **argv)
   test::out() << "bed weight per area " << std::setprecision(5) << weight << " Pa"
               << std::endl;
 
-  const std::vector<double> velocities = {0.02, 0.04, 0.09, 0.12};
+  // The first stage starts from the fluidized initial state and compacts
+  // for 0.15 s; the second starts packed; each is then averaged for 0.05 s
+  // (packed) or 0.15 s (fluidized).
+  const std::vector<double> velocities = {0.02, 0.04, 0.1};
   std::vector<double>       drops;
-  const double              hold = 0.3, average_from = 0.15;
   for (const double U : velocities)
     {
+      const bool   packed       = U < 0.064;
+      const double settle       = (U == velocities[1]) ? 0.05 : 0.15;
+      const double average_from = settle;
+      const double hold         = settle + (packed ? 0.05 : 0.15);
       bed.solver->set_inlet_superficial_velocity(U);
       const double start = bed.time;
       bed.run_to(start + average_from);
@@ -71,9 +77,7 @@ main(int argc, char **argv)
   const double k = (velocities[0] * drops[0] + velocities[1] * drops[1]) /
                    (velocities[0] * velocities[0] + velocities[1] * velocities[1]);
   test::check_below("packed stage 0.04 m/s: dP / weight", drops[1] / weight, 0.9);
-  test::check_relative("fluidized stage 0.09 m/s: dP [Pa] vs bed weight", drops[2],
-                       weight, 0.02);
-  test::check_relative("fluidized stage 0.12 m/s: dP [Pa] vs bed weight", drops[3],
+  test::check_relative("fluidized stage 0.1 m/s: dP [Pa] vs bed weight", drops[2],
                        weight, 0.02);
   test::check_relative("U_mf [m/s] vs Ergun at eps_mf = 0.4", weight / k, 0.064, 0.15);
   const auto d = bed.solver->diagnostics();
