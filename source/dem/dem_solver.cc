@@ -279,7 +279,10 @@ namespace flotsam::dem
         for (const unsigned int t : touched)
           seen[t] = false;
       }
-    if (Utilities::MPI::logical_or(needs_artificial, tria.get_communicator()))
+    // A run without particles (a continuum-only bed) has no contacts.
+    const bool has_particles = prm.number_per_density > 0;
+    if (has_particles &&
+        Utilities::MPI::logical_or(needs_artificial, tria.get_communicator()))
       throw RunError(
         "the DEM contact range (particle diameter + Verlet skin = " +
         std::to_string(range) +
