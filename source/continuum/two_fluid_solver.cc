@@ -19,6 +19,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <flotsam/closures/kinetic_theory.h>
+#include <flotsam/continuum/manufactured_solution.h>
 #include <flotsam/continuum/two_fluid_solver.h>
 #include <flotsam/core/input_error.h>
 
@@ -53,6 +54,14 @@ namespace flotsam::continuum
 
   template <int dim>
   TwoFluidSolver<dim>::~TwoFluidSolver() = default;
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::set_manufactured_solution(
+    std::shared_ptr<const ManufacturedSolution<dim>> solution)
+  {
+    manufactured = std::move(solution);
+  }
 
   template <int dim>
   void
@@ -150,6 +159,15 @@ namespace flotsam::continuum
     constraints_v.clear();
     constraints_v.reinit(relevant_v);
     DoFTools::make_hanging_node_constraints(dof_velocity, constraints_v);
+    if (manufactured)
+      {
+        for (const auto id : {boundary_id::wall, boundary_id::inlet, boundary_id::outlet})
+          VectorTools::interpolate_boundary_values(mapping, dof_velocity, id,
+                                                   *manufactured->velocity,
+                                                   constraints_v);
+        constraints_v.close();
+        return;
+      }
 
     const double tol = 1e-9 * geometry.height;
     // Walls first: on the nodes shared with the inlet, the wall condition
@@ -246,6 +264,27 @@ namespace flotsam::continuum
   {
     Vector owned_eps(owned_s, comm), owned_p(owned_s, comm);
     Vector owned_u(owned_v, comm);
+    sources.eps_p     = 0.;
+    sources.eps_p_old = 0.;
+    theta             = 0.;
+    p_kinetic         = 0.;
+    if (manufactured)
+      {
+        // The velocity starts at rest inside: the steady state has to be
+        // found, not inherited from an interpolant.
+        VectorTools::interpolate(mapping, dof_scalar, *manufactured->medium_fraction,
+                                 owned_eps);
+        VectorTools::interpolate(mapping, dof_scalar, *manufactured->pressure, owned_p);
+        constraints_s.distribute(owned_eps);
+        constraints_s.distribute(owned_p);
+        build_velocity_constraints();
+        constraints_v.distribute(owned_u);
+        u     = owned_u;
+        p     = owned_p;
+        eps_m = owned_eps;
+        accept_new_state();
+        return;
+      }
     const double g      = gravity.norm();
     const double eps0   = prm.initial_volume_fraction;
     const double H      = prm.static_bed_height;
@@ -273,15 +312,11 @@ namespace flotsam::continuum
     owned_u.compress(VectorOperation::insert);
     constraints_s.distribute(owned_eps);
     eps_m = owned_eps;
-    sources.eps_p = 0.;
-    sources.eps_p_old = 0.;
     build_velocity_constraints();
     constraints_v.distribute(owned_u);
     constraints_s.distribute(owned_p);
     u = owned_u;
     p = owned_p;
-    theta = 0.;
-    p_kinetic = 0.;
     accept_new_state();
   }
 

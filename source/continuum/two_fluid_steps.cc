@@ -12,6 +12,7 @@
 
 #include <flotsam/closures/drag.h>
 #include <flotsam/closures/kinetic_theory.h>
+#include <flotsam/continuum/manufactured_solution.h>
 #include <flotsam/continuum/two_fluid_solver.h>
 
 #include <algorithm>
@@ -173,8 +174,9 @@ namespace flotsam::continuum
                 {
                   theta_q = prm.constant_granular_temperature;
                   p_kin   = closures::lun_granular_pressure(em, theta_q, g0, m);
-                  const auto c =
-                    closures::lun_transport_coefficients(em, theta_q, g0, beta, m);
+                  // Lun's mu* and kappa* take beta_gm / eps_m.
+                  const auto c = closures::lun_transport_coefficients(
+                    em, theta_q, g0, beta / e_eff, m);
                   mu_m     = em > 0. ? c.mu : 0.;
                   lambda_m = em > 0. ? c.lambda : 0.;
                 }
@@ -300,13 +302,15 @@ namespace flotsam::continuum
     Vector rhs(momentum_rhs_fixed);
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
-                       update_values | update_gradients | update_JxW_values);
+                       update_values | update_gradients | update_JxW_values |
+                         update_quadrature_points);
     const unsigned int n_v = fe_velocity.n_dofs_per_cell();
     const unsigned int n_q = quad.size();
     dealii::Vector<double>               cell_rhs(n_v);
     std::vector<types::global_dof_index> dofs_v(n_v);
     std::vector<double>                  e_q(n_q), ep_q(n_q);
     std::vector<Tensor<1, dim>>          gp_q(n_q), gpm_q(n_q);
+    dealii::Vector<double>               f_q(n_velocity_components);
     const double eps_g_min = prm.packed_void_fraction() - prm.packing_tolerance;
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -325,16 +329,19 @@ namespace flotsam::continuum
               const double em    = std::clamp(e_q[q], 0., 1.);
               const double e_eff = std::max(em, prm.dilute_limit);
               const double eg    = std::max(1. - em - ep_q[q], eps_g_min);
+              if (manufactured)
+                manufactured->momentum_source->vector_value(fv_s.quadrature_point(q), f_q);
               for (unsigned int i = 0; i < n_v; ++i)
                 {
                   const auto [c, v] = fe_velocity.system_to_component_index(i);
                   const unsigned int a   = c % dim;
                   const double       phi = fv_s.shape_value(v, q) * fv_s.JxW(q);
                   cell_rhs(i) +=
-                    phi * (c < dim ? eg * (prm.gas.density * gravity[a] - gp_q[q][a]) :
-                                     e_eff * (prm.medium.density * gravity[a] -
-                                              gp_q[q][a]) -
-                                       gpm_q[q][a]);
+                    phi * ((c < dim ? eg * (prm.gas.density * gravity[a] - gp_q[q][a]) :
+                                      e_eff * (prm.medium.density * gravity[a] -
+                                               gp_q[q][a]) -
+                                        gpm_q[q][a]) +
+                           f_q(c));
                 }
             }
           constraints_v.distribute_local_to_global(cell_rhs, dofs_v, rhs);
@@ -433,9 +440,13 @@ namespace flotsam::continuum
     const QGauss<dim>     quad(2);
     const QGauss<dim - 1> face_quad(2);
     FEValues<dim>         fv_s(mapping, fe_scalar, quad,
-                       update_values | update_gradients | update_JxW_values);
+                       update_values | update_gradients | update_JxW_values |
+                         update_quadrature_points);
     FEValues<dim>         fv_v(mapping, fe_velocity, quad, update_values);
-    FEFaceValues<dim>     ffv(mapping, fe_scalar, face_quad, update_values | update_JxW_values);
+    FEFaceValues<dim>     ffv(mapping, fe_scalar, face_quad,
+                          update_values | update_JxW_values | update_quadrature_points |
+                            update_normal_vectors);
+    dealii::Vector<double> u_exact(n_velocity_components);
     const FEValuesExtractors::Vector gas(0), medium(dim);
     const unsigned int n_s = fe_scalar.n_dofs_per_cell(), n_q = quad.size();
     dealii::Vector<double> cell_rhs(n_s);
@@ -473,22 +484,41 @@ namespace flotsam::continuum
               const double K  = eg * dg_q[q] + em * dm_q[q];
               const Tensor<1, dim> flux =
                 eg * ug_q[q] + em * um_q[q] + K * (Gp_q[q] - gp_q[q]);
-              const double         source = -(ep_q[q] - ep_old_q[q]) / dt;
+              const double         source =
+                -(ep_q[q] - ep_old_q[q]) / dt +
+                (manufactured ?
+                   manufactured->volume_source->value(fv_s.quadrature_point(q)) :
+                   0.);
               const double         JxW    = fv_s.JxW(q);
               for (unsigned int i = 0; i < n_s; ++i)
                 cell_rhs(i) += (flux * fv_s.shape_grad(i, q) +
                                 source * fv_s.shape_value(i, q)) *
                                JxW;
             }
+          // The corrected mixture flux through the boundary is the
+          // prescribed one: the inlet gas, or a manufactured solution's.
           for (const unsigned int f : cell->face_indices())
             if (cell->face(f)->at_boundary() &&
-                cell->face(f)->boundary_id() == boundary_id::inlet)
+                (manufactured ? cell->face(f)->boundary_id() != boundary_id::outlet :
+                                cell->face(f)->boundary_id() == boundary_id::inlet))
               {
                 ffv.reinit(cell, f);
                 for (unsigned int q = 0; q < face_quad.size(); ++q)
-                  for (unsigned int i = 0; i < n_s; ++i)
-                    cell_rhs(i) += prm.inlet_superficial_velocity *
-                                   ffv.shape_value(i, q) * ffv.JxW(q);
+                  {
+                    double inflow = prm.inlet_superficial_velocity;
+                    if (manufactured)
+                      {
+                        const Point<dim> &x = ffv.quadrature_point(q);
+                        manufactured->velocity->vector_value(x, u_exact);
+                        const double em = manufactured->medium_fraction->value(x);
+                        inflow          = 0.;
+                        for (unsigned int a = 0; a < dim; ++a)
+                          inflow -= ((1. - em) * u_exact(a) + em * u_exact(dim + a)) *
+                                    ffv.normal_vector(q)[a];
+                      }
+                    for (unsigned int i = 0; i < n_s; ++i)
+                      cell_rhs(i) += inflow * ffv.shape_value(i, q) * ffv.JxW(q);
+                  }
               }
           constraints_p.distribute_local_to_global(cell_rhs, dofs_s, rhs);
         }
@@ -586,6 +616,8 @@ namespace flotsam::continuum
   unsigned int
   TwoFluidSolver<dim>::transport_medium_fraction(const double dt)
   {
+    if (manufactured)
+      return 0; // the manufactured eps_m is held
     TimerOutput::Scope t(timer, "continuum: eps_m transport");
     // Implicit low-order transport, with the frictional pressure implicit
     // in Newton form (MFIX's solids volume fraction correction, in FE

@@ -12,11 +12,13 @@
 
 #include <deal.II/fe/mapping_q.h>
 
+#include <flotsam/continuum/manufactured_solution.h>
 #include <flotsam/continuum/two_fluid_solver.h>
 #include <flotsam/core/parameters.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -58,6 +60,22 @@ namespace test
       std::cout << what << ": measured " << std::setprecision(digits) << measured
                 << ", reference " << reference << ", tolerance "
                 << std::setprecision(2) << 100. * tolerance << " %: "
+                << (pass ? "PASS" : "FAIL") << std::endl;
+  }
+
+  // |measured - reference| <= tolerance; prints both.
+  inline void
+  check_within(const std::string &what,
+               const double       measured,
+               const double       reference,
+               const double       tolerance,
+               const int          digits = 3)
+  {
+    const bool pass = std::abs(measured - reference) <= tolerance;
+    n_failed += pass ? 0 : 1;
+    if (root())
+      std::cout << what << ": measured " << std::setprecision(digits) << measured
+                << ", reference " << reference << " +- " << tolerance << ": "
                 << (pass ? "PASS" : "FAIL") << std::endl;
   }
 
@@ -113,7 +131,12 @@ namespace test
     double time = 0., dt;
     unsigned int n_steps = 0, n_rejected = 0;
 
-    explicit ContinuumBed(const std::string &parameters)
+    // With a manufactured solution, the solver approximates its steady
+    // state instead of the bed's.
+    explicit ContinuumBed(
+      const std::string &parameters,
+      std::function<std::shared_ptr<const flotsam::continuum::ManufacturedSolution<dim>>(
+        const flotsam::Parameters &)> manufactured = {})
       : tria(MPI_COMM_WORLD)
       , mapping(1)
       , timer(MPI_COMM_WORLD, std::cout, dealii::TimerOutput::never,
@@ -127,6 +150,8 @@ namespace test
       solver = std::make_unique<flotsam::continuum::TwoFluidSolver<dim>>(
         tria, mapping, prm.fluid, prm.geometry,
         prm.control.template gravity<dim>(), timer);
+      if (manufactured)
+        solver->set_manufactured_solution(manufactured(prm));
       solver->setup();
       dt = prm.control.initial_time_step;
     }

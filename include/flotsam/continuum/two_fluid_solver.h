@@ -40,6 +40,9 @@ namespace dealii
 
 namespace flotsam::continuum
 {
+  template <int dim>
+  struct ManufacturedSolution;
+
   struct StepReport
   {
     bool         accepted = false;
@@ -87,6 +90,12 @@ namespace flotsam::continuum
     // Degrees of freedom and the static bed at rest, hydrostatic pressure.
     void
     setup();
+
+    // Verification only, before setup(): solve for the steady state of a
+    // manufactured solution instead of the bed (manufactured_solution.h).
+    void
+    set_manufactured_solution(
+      std::shared_ptr<const ManufacturedSolution<dim>> solution);
 
     // Largest step allowed by the CFL number of both phases [s].
     double
@@ -237,6 +246,7 @@ namespace flotsam::continuum
     using Transfer =
       dealii::parallel::distributed::SolutionTransfer<dim, Vector, dim>;
     std::unique_ptr<Transfer> transfer_s, transfer_v;
+    std::shared_ptr<const ManufacturedSolution<dim>> manufactured;
     double mass_before_transfer = 0.;
     double clipped_mass_fraction = 0.; // largest in the current step
   };

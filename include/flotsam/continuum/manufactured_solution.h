@@ -1,0 +1,33 @@
+#ifndef flotsam_continuum_manufactured_solution_h
+#define flotsam_continuum_manufactured_solution_h
+
+#include <deal.II/base/function.h>
+
+#include <memory>
+
+namespace flotsam::continuum
+{
+  // A steady manufactured solution for verification (VERIFICATION.md,
+  // "MMS"): the solver imposes its velocities on every boundary, starts
+  // from its pressure and medium fraction, and adds its sources to the
+  // equations, so that the discrete steady state approximates it. Each
+  // source is the residual of the continuous equation at the exact fields,
+  // computed by the caller with the same closures the solver uses.
+  template <int dim>
+  struct ManufacturedSolution
+  {
+    // 2 dim components: gas velocity, then medium velocity [m/s].
+    std::shared_ptr<const dealii::Function<dim>> velocity;
+    // Pressure [Pa]; its values at the outlet stay those of the start.
+    std::shared_ptr<const dealii::Function<dim>> pressure;
+    // Medium volume fraction [-]; held fixed (not transported).
+    std::shared_ptr<const dealii::Function<dim>> medium_fraction;
+    // 2 dim components, added to the right sides of the gas and medium
+    // momentum equations [N/m^3].
+    std::shared_ptr<const dealii::Function<dim>> momentum_source;
+    // Added to the right side of the mixture volume constraint (M6) [1/s].
+    std::shared_ptr<const dealii::Function<dim>> volume_source;
+  };
+} // namespace flotsam::continuum
+
+#endif
