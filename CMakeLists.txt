@@ -18,6 +18,14 @@ file(GLOB_RECURSE FLOTSAM_LIBRARY_SOURCES
 add_library(flotsam-core SHARED ${FLOTSAM_LIBRARY_SOURCES})
 target_include_directories(flotsam-core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(flotsam-core)
+# The Debug build exists for deal.II's assertions, which stay on; at -O0 the
+# continuum tests spend their time in uninlined accessors (30 times the
+# Release time), so the library is optimised in Debug too.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  get_target_property(_options flotsam-core COMPILE_OPTIONS)
+  string(REPLACE "-O0" "-O2" _options "${_options}")
+  set_target_properties(flotsam-core PROPERTIES COMPILE_OPTIONS "${_options}")
+endif()
 
 add_executable(flotsam ${CMAKE_SOURCE_DIR}/source/app/main.cc)
 target_link_libraries(flotsam flotsam-core)

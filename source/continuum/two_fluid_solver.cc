@@ -93,6 +93,7 @@ namespace flotsam::continuum
   void
   TwoFluidSolver<dim>::setup_dofs()
   {
+    manufactured_sources.clear();
     dof_scalar.distribute_dofs(fe_scalar);
     dof_velocity.distribute_dofs(fe_velocity);
     owned_s = dof_scalar.locally_owned_dofs();

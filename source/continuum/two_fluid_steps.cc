@@ -59,6 +59,38 @@ namespace flotsam::continuum
   } // namespace
 
   template <int dim>
+  const double *
+  TwoFluidSolver<dim>::manufactured_source(
+    const typename DoFHandler<dim>::active_cell_iterator &cell,
+    const unsigned int                                    q)
+  {
+    const unsigned int n   = n_velocity_components + 1;
+    const unsigned int n_q = 1u << dim; // QGauss<dim>(2), as in the assembly
+    if (manufactured_sources.empty())
+      {
+        const QGauss<dim> quad(2);
+        manufactured_sources.resize(tria.n_active_cells() * quad.size() * n);
+        FEValues<dim> fv(mapping, fe_scalar, quad, update_quadrature_points);
+        dealii::Vector<double> f(n_velocity_components);
+        for (const auto &c : dof_scalar.active_cell_iterators())
+          if (c->is_locally_owned())
+            {
+              fv.reinit(c);
+              for (unsigned int k = 0; k < quad.size(); ++k)
+                {
+                  double *entry =
+                    &manufactured_sources[(c->active_cell_index() * quad.size() + k) * n];
+                  manufactured->momentum_source->vector_value(fv.quadrature_point(k), f);
+                  std::copy(f.begin(), f.end(), entry);
+                  entry[n_velocity_components] =
+                    manufactured->volume_source->value(fv.quadrature_point(k));
+                }
+            }
+      }
+    return &manufactured_sources[(cell->active_cell_index() * n_q + q) * n];
+  }
+
+  template <int dim>
   void
   TwoFluidSolver<dim>::update_nodal_closures()
   {
@@ -302,8 +334,7 @@ namespace flotsam::continuum
     Vector rhs(momentum_rhs_fixed);
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
-                       update_values | update_gradients | update_JxW_values |
-                         update_quadrature_points);
+                       update_values | update_gradients | update_JxW_values);
     const unsigned int n_v = fe_velocity.n_dofs_per_cell();
     const unsigned int n_q = quad.size();
     dealii::Vector<double>               cell_rhs(n_v);
@@ -330,7 +361,8 @@ namespace flotsam::continuum
               const double e_eff = std::max(em, prm.dilute_limit);
               const double eg    = std::max(1. - em - ep_q[q], eps_g_min);
               if (manufactured)
-                manufactured->momentum_source->vector_value(fv_s.quadrature_point(q), f_q);
+                for (unsigned int c = 0; c < n_velocity_components; ++c)
+                  f_q(c) = manufactured_source(cell, q)[c];
               for (unsigned int i = 0; i < n_v; ++i)
                 {
                   const auto [c, v] = fe_velocity.system_to_component_index(i);
@@ -440,8 +472,7 @@ namespace flotsam::continuum
     const QGauss<dim>     quad(2);
     const QGauss<dim - 1> face_quad(2);
     FEValues<dim>         fv_s(mapping, fe_scalar, quad,
-                       update_values | update_gradients | update_JxW_values |
-                         update_quadrature_points);
+                       update_values | update_gradients | update_JxW_values);
     FEValues<dim>         fv_v(mapping, fe_velocity, quad, update_values);
     FEFaceValues<dim>     ffv(mapping, fe_scalar, face_quad,
                           update_values | update_JxW_values | update_quadrature_points |
@@ -486,9 +517,7 @@ namespace flotsam::continuum
                 eg * ug_q[q] + em * um_q[q] + K * (Gp_q[q] - gp_q[q]);
               const double         source =
                 -(ep_q[q] - ep_old_q[q]) / dt +
-                (manufactured ?
-                   manufactured->volume_source->value(fv_s.quadrature_point(q)) :
-                   0.);
+                (manufactured ? manufactured_source(cell, q)[n_velocity_components] : 0.);
               const double         JxW    = fv_s.JxW(q);
               for (unsigned int i = 0; i < n_s; ++i)
                 cell_rhs(i) += (flux * fv_s.shape_grad(i, q) +

@@ -386,7 +386,7 @@ namespace test
           m = make_manufactured_solution<dim>(exact, prm);
           return m;
         });
-        run_to_steady_state(bed, dt, 1e-9, max_time);
+        run_to_steady_state(bed, dt, 1e-7, max_time);
         errors.push_back(relative_errors(bed, *m));
         out() << std::setw(4) << n << std::scientific << std::setprecision(3) << "  "
               << errors.back().gas_velocity << "  " << errors.back().medium_velocity

@@ -247,6 +247,13 @@ namespace flotsam::continuum
       dealii::parallel::distributed::SolutionTransfer<dim, Vector, dim>;
     std::unique_ptr<Transfer> transfer_s, transfer_v;
     std::shared_ptr<const ManufacturedSolution<dim>> manufactured;
+    // Its sources at the quadrature points of the locally owned cells, by
+    // active cell index: 2 dim momentum components, then the volume source
+    // (evaluating them costs far more than the assembly).
+    std::vector<double> manufactured_sources;
+    const double *
+    manufactured_source(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+                        unsigned int q);
     double mass_before_transfer = 0.;
     double clipped_mass_fraction = 0.; // largest in the current step
   };
