@@ -1,64 +1,18 @@
-// The packed bed of ergun_packed_bed.cc in 3D (4 x 2 x 40 cells).
-// Packed bed below minimum fluidization (VERIFICATION.md): at a
-// superficial velocity of 0.03 m/s (about half of U_mf) the medium stays
-// packed and the pressure drop over the bed equals Ergun's
-//   dP/H = 150 mu U eps_m^2 / (eps_g^3 d^2) + 1.75 rho_g U^2 eps_m / (eps_g^3 d)
-// at the bed's own mean voidage, within 5 %. The Ergun formula is written
-// here independently of the solver's drag closure.
+// Packed bed against Ergun in 3D, 4 x 2 x 40 cells (ergun_tools.h).
 
-#include "continuum_test_tools.h"
+#include "ergun_tools.h"
 
 int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  test::ContinuumBed<3> bed(R"(
-    subsection simulation
-      set dimension = 3
-    end
-    subsection time stepping
-      set initial time step = 1e-4
-      set maximum time step = 1e-3
-    end
+  test::check_packed_bed_against_ergun<3>(R"(
     subsection geometry
       set width  = 0.02
       set depth  = 0.01
       set height = 0.2
       set cells  = 4, 2, 40
     end
-    subsection gas
-      set inlet superficial velocity = 0.03
-      # four cells across: no slip would block a fifth of the width
-      set wall model = free slip
-    end
-    subsection medium
-      set initial bed height = 0.1
-    end
   )");
-  bed.run_to(0.15);
-
-  const auto   d     = bed.solver->diagnostics();
-  const auto  &f     = bed.prm.fluid;
-  const double W     = bed.prm.geometry.width * bed.prm.geometry.depth; // area
-  const double U     = f.inlet_superficial_velocity;
-  const double H     = d.bed_height;
-  const double eps_m = d.medium_mass / (f.medium.density * W * H);
-  const double eps_g = 1. - eps_m;
-  const double mu = f.gas.viscosity, rho = f.gas.density, dm = f.medium.diameter;
-  const double ergun_gradient =
-    150. * mu * U * eps_m * eps_m / (eps_g * eps_g * eps_g * dm * dm) +
-    1.75 * rho * U * U * eps_m / (eps_g * eps_g * eps_g * dm);
-  // The gas column above the bed adds rho_g g (L - H).
-  const double gas_column = rho * 9.81 * (bed.prm.geometry.height - H);
-  const double weight     = d.medium_mass * 9.81 / W;
-
-  test::out() << "bed height " << std::setprecision(4) << H
-              << " m, mean eps_m " << eps_m << std::endl;
-  test::check_relative("pressure drop over the bed [Pa] vs Ergun",
-                       d.pressure_drop - gas_column, ergun_gradient * H, 0.05);
-  test::check_below("pressure drop / bed weight (packed: below 1)",
-                    (d.pressure_drop - gas_column) / weight, 0.95);
-  test::check_below("eps_m max - packed fraction", d.eps_m_max - 0.6, 0.02);
-  test::check_below("-eps_m min", -d.eps_m_min, 0.);
   return test::exit_code();
 }

@@ -217,6 +217,39 @@ namespace test
     const Tensor<1, dim>                           gravity;
   };
 
+  // One outer iteration per step: a fixed point of the time stepping is the
+  // discrete steady state whether or not each step converges.
+  inline const std::string steady_state_stepping = R"(
+    subsection continuum
+      set maximum nonlinear iterations = 1
+      set velocity tolerance           = 1e6
+    end
+  )";
+
+  // The unit square on n x n cells without gravity and a viscous gas
+  // (1 kg/m^3, 1 Pa s), stepped to its steady state, with the given
+  // medium section.
+  inline std::string
+  unit_square_parameters(const unsigned int n, const std::string &medium)
+  {
+    return R"(
+      subsection simulation
+        set dimension = 2
+        set gravity   = 0
+      end
+      subsection geometry
+        set width  = 1
+        set height = 1
+        set cells  = )" +
+           std::to_string(n) + ", " + std::to_string(n) + R"(
+      end
+      subsection gas
+        set density   = 1
+        set viscosity = 1
+      end
+    )" + medium + steady_state_stepping;
+  }
+
   // A Function<dim> of n components from a callable filling them.
   template <int dim>
   class FunctionOf : public dealii::Function<dim>

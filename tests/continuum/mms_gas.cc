@@ -50,21 +50,7 @@ main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const auto parameters = [](const unsigned int n) {
-    return R"(
-      subsection simulation
-        set dimension = 2
-        set gravity   = 0
-      end
-      subsection geometry
-        set width  = 1
-        set height = 1
-        set cells  = )" +
-           std::to_string(n) + ", " + std::to_string(n) + R"(
-      end
-      subsection gas
-        set density   = 1
-        set viscosity = 1
-      end
+    return test::unit_square_parameters(n, R"(
       subsection medium
         # The absent medium (eps_m = 0 is held at the solver's dilute
         # limit) relaxes to its steady velocity in eps rho_m / beta_gm.
@@ -72,13 +58,7 @@ main(int argc, char **argv)
         set density  = 1
         set granular temperature model = constant
       end
-      subsection continuum
-        # One outer iteration per step: a fixed point of the time stepping
-        # is the discrete steady state whether or not each step converges.
-        set maximum nonlinear iterations = 1
-        set velocity tolerance           = 1e6
-      end
-    )";
+    )");
   };
   test::convergence_study<2>(parameters, std::make_shared<GasVortex>(), {8, 16, 32},
                              /*dt [s]=*/0.01, /*max_time [s]=*/5., {2., 2., 1.5},

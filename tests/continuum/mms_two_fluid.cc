@@ -61,34 +61,14 @@ main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const auto parameters = [](const unsigned int n) {
-    return R"(
-      subsection simulation
-        set dimension = 2
-        set gravity   = 0
-      end
-      subsection geometry
-        set width  = 1
-        set height = 1
-        set cells  = )" +
-           std::to_string(n) + ", " + std::to_string(n) + R"(
-      end
-      subsection gas
-        set density   = 1
-        set viscosity = 1
-      end
+    return test::unit_square_parameters(n, R"(
       subsection medium
         set diameter                      = 3
         set density                       = 2
         set granular temperature model    = constant
         set constant granular temperature = 0.01
       end
-      subsection continuum
-        # One outer iteration per step: a fixed point of the time stepping
-        # is the discrete steady state whether or not each step converges.
-        set maximum nonlinear iterations = 1
-        set velocity tolerance           = 1e6
-      end
-    )";
+    )");
   };
   const auto field = std::make_shared<TwoFluidField>();
   {

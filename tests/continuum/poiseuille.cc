@@ -50,16 +50,10 @@ main(int argc, char **argv)
         subsection medium
           set initial bed height      = 0
           set initial volume fraction = 0
-          set density            = 1
-          set diameter           = 1
+          set density                 = 1
+          set diameter                = 1
         end
-        subsection continuum
-          # One outer iteration per step: a fixed point of the time stepping
-          # is the discrete steady state whether or not each step converges.
-          set maximum nonlinear iterations = 1
-          set velocity tolerance           = 1e6
-        end
-      )");
+      )" + test::steady_state_stepping);
       test::run_to_steady_state(bed, 0.01, 1e-7, 10.);
 
       const test::FunctionOf<2> exact(4, [](const dealii::Point<2> &x, auto &v) {
