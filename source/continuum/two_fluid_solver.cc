@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/table.h>
 
 #include <deal.II/distributed/grid_refinement.h>
 #include <deal.II/distributed/solution_transfer.h>
@@ -78,6 +79,42 @@ namespace flotsam::continuum
       SparsityTools::distribute_sparsity_pattern(dsp, owned, comm, relevant);
       matrix.reinit(owned, owned, dsp, comm);
     }
+
+    // The phases couple only through the lumped drag, i.e. a velocity
+    // component only with the same component of the other phase at the same
+    // node. Leaving the other cross-phase entries out halves the pattern of
+    // the momentum matrix, and with it its assembly, ILU and products.
+    template <int dim>
+    void
+    reinit_momentum_matrix(TrilinosWrappers::SparseMatrix  &matrix,
+                           const DoFHandler<dim>           &dof,
+                           const AffineConstraints<double> &constraints,
+                           const IndexSet                  &owned,
+                           const IndexSet                  &relevant,
+                           MPI_Comm                         comm)
+    {
+      const FiniteElement<dim> &fe = dof.get_fe();
+      const unsigned int        n  = fe.n_dofs_per_cell();
+      Table<2, bool>            coupled(n, n);
+      for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int j = 0; j < n; ++j)
+          {
+            const auto [ci, vi] = fe.system_to_component_index(i);
+            const auto [cj, vj] = fe.system_to_component_index(j);
+            coupled(i, j) = (ci < dim) == (cj < dim) ||
+                            (vi == vj && ci % dim == cj % dim);
+          }
+      DynamicSparsityPattern               dsp(relevant);
+      std::vector<types::global_dof_index> dofs(n);
+      for (const auto &cell : dof.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            cell->get_dof_indices(dofs);
+            constraints.add_entries_local_to_global(dofs, dsp, false, coupled);
+          }
+      SparsityTools::distribute_sparsity_pattern(dsp, owned, comm, relevant);
+      matrix.reinit(owned, owned, dsp, comm);
+    }
   } // namespace
 
   template <int dim>
@@ -138,7 +175,8 @@ namespace flotsam::continuum
     // The velocity BCs fix the same dofs every step (only the inlet value
     // changes), so one sparsity pattern serves the whole mesh lifetime.
     build_velocity_constraints();
-    reinit_matrix(matrix_v, dof_velocity, constraints_v, owned_v, relevant_v, comm);
+    reinit_momentum_matrix(matrix_v, dof_velocity, constraints_v, owned_v,
+                           relevant_v, comm);
     reinit_matrix(matrix_p, dof_scalar, constraints_p, owned_s, relevant_s, comm);
     reinit_matrix(matrix_e, dof_scalar, constraints_s, owned_s, relevant_s, comm);
   }
