@@ -434,12 +434,28 @@ namespace flotsam::continuum
     const QGauss<dim - 1> face_quad(2);
     FEValues<dim>         fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
-    FEValues<dim>         fv_v(mapping, fe_velocity, quad, update_values);
     FEFaceValues<dim>     ffv(mapping, fe_scalar, face_quad, update_values | update_JxW_values);
-    const FEValuesExtractors::Vector gas(0), medium(dim);
     const unsigned int n_s = fe_scalar.n_dofs_per_cell(), n_q = quad.size();
     dealii::Vector<double> cell_rhs(n_s);
     std::vector<types::global_dof_index> dofs_s(n_s);
+    std::vector<const std::array<types::global_dof_index, 2 * dim> *> node_dofs(n_s);
+    // The velocity fields are nodal like the scalars: interpolating them with
+    // the scalar shape functions gives the values of the velocity element
+    // and saves, on every cell, the reinit of an FEValues of the
+    // 2*dim-component system and its per-field extraction.
+    const auto interpolate = [&](const Vector                &f,
+                                 const unsigned int           first_component,
+                                 std::vector<Tensor<1, dim>> &values) {
+      std::fill(values.begin(), values.end(), Tensor<1, dim>());
+      for (unsigned int v = 0; v < n_s; ++v)
+        {
+          Tensor<1, dim> f_v;
+          for (unsigned int a = 0; a < dim; ++a)
+            f_v[a] = f((*node_dofs[v])[first_component + a]);
+          for (unsigned int q = 0; q < n_q; ++q)
+            values[q] += fv_s.shape_value(v, q) * f_v;
+        }
+    };
     std::vector<double> e_q(n_q), ep_q(n_q), dg_q(n_q), dm_q(n_q), ep_old_q(n_q);
     std::vector<Tensor<1, dim>> ug_q(n_q), um_q(n_q), gp_q(n_q), Gp_q(n_q);
     // The flux of the constraint is eps_g u_g + eps_m u_m + K (G p - grad p)
@@ -452,20 +468,19 @@ namespace flotsam::continuum
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const typename DoFHandler<dim>::active_cell_iterator vcell(
-            &tria, cell->level(), cell->index(), &dof_velocity);
           fv_s.reinit(cell);
-          fv_v.reinit(vcell);
           cell->get_dof_indices(dofs_s);
+          for (unsigned int v = 0; v < n_s; ++v)
+            node_dofs[v] = &node_velocity_dofs[relevant_s.index_within_set(dofs_s[v])];
           fv_s.get_function_gradients(p, gp_q);
-          fv_v[gas].get_function_values(nodal_grad_p, Gp_q);
+          interpolate(nodal_grad_p, 0, Gp_q);
           fv_s.get_function_values(eps_m, e_q);
           fv_s.get_function_values(sources.eps_p, ep_q);
           fv_s.get_function_values(sources.eps_p_old, ep_old_q);
           fv_s.get_function_values(correction_gas, dg_q);
           fv_s.get_function_values(correction_medium, dm_q);
-          fv_v[gas].get_function_values(u, ug_q);
-          fv_v[medium].get_function_values(u, um_q);
+          interpolate(u, 0, ug_q);
+          interpolate(u, dim, um_q);
           cell_rhs = 0.;
           for (unsigned int q = 0; q < n_q; ++q)
             {
