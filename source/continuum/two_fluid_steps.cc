@@ -530,8 +530,12 @@ namespace flotsam::continuum
               const double K  = eg * dg_q[q] + em * dm_q[q];
               const Tensor<1, dim> flux =
                 eg * ug_q[q] + em * um_q[q] + K * (Gp_q[q] - gp_q[q]);
+              // Particles arriving displace gas and medium: summing the three
+              // continuity equations, div(eps_g u_g + eps_m u_m) =
+              // -div(eps_p u_p) = d eps_p/dt (MODEL.md's (M6) has the
+              // opposite sign; tests/continuum/particle_displacement).
               const double         source =
-                -(ep_q[q] - ep_old_q[q]) / dt +
+                (ep_q[q] - ep_old_q[q]) / dt +
                 (manufactured ? manufactured_source(cell, q)[n_velocity_components] : 0.);
               const double         JxW    = fv_s.JxW(q);
               for (unsigned int i = 0; i < n_s; ++i)

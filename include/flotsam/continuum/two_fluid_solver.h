@@ -142,6 +142,11 @@ namespace flotsam::continuum
     };
     ParticleSources &
     particle_sources();
+    const ParticleSources &
+    particle_sources() const
+    {
+      return sources;
+    }
 
     const dealii::DoFHandler<dim> &
     scalar_dof_handler() const
