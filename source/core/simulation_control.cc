@@ -53,6 +53,12 @@ namespace flotsam
                       "length.");
     prm.declare_entry("cfl", "0.3", Double(0., 10.),
                       "Courant number bounding the continuum time step [-].");
+    prm.declare_entry("target outer iterations", "6", Integer(1),
+                      "The continuum step grows by 1.2 after a step that "
+                      "needed fewer outer iterations than this and shrinks "
+                      "by 0.8 after one that needed more; a step that does "
+                      "not converge within 'continuum/maximum nonlinear "
+                      "iterations' is retried with half the step [-].");
     prm.declare_entry("dem steps per collision", "20", Double(1.),
                       "DEM step = smallest collision time t_c / this [-].");
     prm.leave_subsection();
@@ -79,6 +85,7 @@ namespace flotsam
     minimum_time_step       = prm.get_double("minimum time step");
     maximum_time_step       = prm.get_double("maximum time step");
     cfl                     = prm.get_double("cfl");
+    target_outer_iterations = prm.get_integer("target outer iterations");
     dem_steps_per_collision = prm.get_double("dem steps per collision");
     prm.leave_subsection();
 

@@ -162,9 +162,12 @@ namespace flotsam
           {
             last_nonlinear_iterations = report.nonlinear_iterations;
             last_linear_iterations    = report.linear_iterations;
-            // Grow while the outer iterations converge easily.
-            const double growth =
-              report.nonlinear_iterations <= prm.fluid.max_nonlinear_iterations / 2 ? 1.2 : 1.;
+            // Steer towards the target count: fewer outer iterations than
+            // that means the step could be longer; more means the next one
+            // risks a rejection, which costs a whole failed attempt.
+            const unsigned int n      = report.nonlinear_iterations;
+            const unsigned int target = prm.control.target_outer_iterations;
+            const double growth = n < target ? 1.2 : (n > target ? 0.8 : 1.);
             proposed_dt = std::min(prm.control.maximum_time_step,
                                    std::max(proposed_dt, dt) * growth);
             if (rejected > 0)

@@ -27,6 +27,7 @@ namespace flotsam
     double       minimum_time_step;
     double       maximum_time_step;
     double       cfl;
+    unsigned int target_outer_iterations;
     double       dem_steps_per_collision;
 
     static void
