@@ -54,10 +54,21 @@ namespace flotsam::continuum
     prm.declare_entry("angle of internal friction", "30", Patterns::Double(0., 90.),
                       "Angle phi of the Schaeffer frictional viscosity [deg].");
     prm.declare_entry("granular temperature model", "algebraic",
-                      Patterns::Selection("algebraic|constant"),
-                      "algebraic: MFIX's local-equilibrium Theta (MODEL.md "
-                      "3.1); constant: Theta = 'constant granular "
-                      "temperature' everywhere [-].");
+                      Patterns::Selection("algebraic|constant|pde"),
+                      "pde: the granular energy equation (M7) with Lun et "
+                      "al.'s stresses (the reference model); algebraic: "
+                      "MFIX's local-equilibrium Theta (MODEL.md 3.1); "
+                      "constant: Theta = 'constant granular temperature' "
+                      "everywhere, with Lun et al.'s stresses [-].");
+    prm.declare_entry("initial granular temperature", "1e-6",
+                      Patterns::Double(0.),
+                      "Theta everywhere at the start, for the pde model "
+                      "[m^2/s^2].");
+    prm.declare_entry("granular temperature floor", "1e-10",
+                      Patterns::Double(0.),
+                      "The pde model keeps Theta at or above this value; "
+                      "the discrete equation is already positive, the floor "
+                      "only bounds round-off and empty regions [m^2/s^2].");
     prm.declare_entry("constant granular temperature", "1e-4",
                       Patterns::Double(0.),
                       "Theta of the 'constant' model [m^2/s^2].");
@@ -76,7 +87,7 @@ namespace flotsam::continuum
     prm.declare_entry("enabled", "true", Patterns::Bool(),
                       "Solve the gas and medium continua; false gives a "
                       "DEM-only run in an empty box [-].");
-    prm.declare_entry("maximum nonlinear iterations", "8", Patterns::Integer(1),
+    prm.declare_entry("maximum nonlinear iterations", "10", Patterns::Integer(1),
                       "Outer (momentum, pressure, eps_m) iterations per time "
                       "step before the step is retried with half the time "
                       "step [-].");
@@ -85,7 +96,9 @@ namespace flotsam::continuum
                       "by less than this at every node [-] ...");
     prm.declare_entry("velocity tolerance", "1e-2", Patterns::Double(0.),
                       "... and the velocities by less than this times the "
-                      "largest of their magnitude and the inlet velocity [-].");
+                      "largest of their magnitude and the inlet velocity, "
+                      "and (pde model) Theta by less than this times its "
+                      "largest value [-].");
     prm.declare_entry("linear solver tolerance", "1e-10", Patterns::Double(0.),
                       "Relative residual reduction of every linear solve [-]; "
                       "the mass error of the eps_m step is of this order.");
@@ -120,11 +133,14 @@ namespace flotsam::continuum
     initial_perturbation    = prm.get_double("initial perturbation");
     static_bed_height       = prm.get_double("initial bed height");
     friction_angle = prm.get_double("angle of internal friction") * M_PI / 180.;
+    const std::string theta_model = prm.get("granular temperature model");
     granular_temperature_model =
-      prm.get("granular temperature model") == "algebraic" ?
-        GranularTemperatureModel::algebraic :
-        GranularTemperatureModel::constant;
+      theta_model == "algebraic" ? GranularTemperatureModel::algebraic :
+      theta_model == "pde"       ? GranularTemperatureModel::pde :
+                                   GranularTemperatureModel::constant;
     constant_granular_temperature = prm.get_double("constant granular temperature");
+    initial_granular_temperature  = prm.get_double("initial granular temperature");
+    granular_temperature_floor    = prm.get_double("granular temperature floor");
     drag_switch = prm.get("drag model") == "gidaspow" ?
                     closures::DragSwitch::sharp :
                     closures::DragSwitch::arctan_blend;

@@ -172,7 +172,7 @@ namespace flotsam::continuum
                                              constraints_p);
     constraints_p.close();
 
-    for (Vector *v : {&eps_m, &eps_m_old, &p, &p_old, &theta, &p_kinetic,
+    for (Vector *v : {&eps_m, &eps_m_old, &p, &p_old, &theta, &theta_old, &p_kinetic,
                       &solid_pressure, &beta_gm, &lumped_volume, &inertia_gas,
                       &inertia_medium, &correction_gas, &correction_medium,
                       &medium_diagonal, &pressure_correction, &sources.eps_p,
@@ -189,6 +189,8 @@ namespace flotsam::continuum
                            relevant_v, comm);
     reinit_matrix(matrix_p, dof_scalar, constraints_p, owned_s, relevant_s, comm);
     reinit_matrix(matrix_e, dof_scalar, constraints_s, owned_s, relevant_s, comm);
+    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+      reinit_matrix(matrix_t, dof_scalar, constraints_s, owned_s, relevant_s, comm);
   }
 
   template <int dim>
@@ -356,6 +358,11 @@ namespace flotsam::continuum
     constraints_s.distribute(owned_p);
     u = owned_u;
     p = owned_p;
+    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+      {
+        theta = prm.initial_granular_temperature;
+        update_kinetic_pressure();
+      }
     accept_new_state();
   }
 
@@ -366,6 +373,7 @@ namespace flotsam::continuum
     eps_m_old = eps_m;
     p_old     = p;
     u_old     = u;
+    theta_old = theta;
     sources.eps_p_old = sources.eps_p;
   }
 
@@ -376,6 +384,11 @@ namespace flotsam::continuum
     eps_m = eps_m_old;
     p     = p_old;
     u     = u_old;
+    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+      {
+        theta = theta_old;
+        update_kinetic_pressure();
+      }
   }
 
   template <int dim>
@@ -420,13 +433,16 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::advance(const double dt)
   {
     StepReport report;
-    Vector     previous_eps(eps_m), previous_u(u);
+    Vector     previous_eps(eps_m), previous_u(u), previous_theta(theta);
     clipped_mass_fraction = 0.;
+    const bool granular_temperature_pde =
+      prm.granular_temperature_model == GranularTemperatureModel::pde;
     for (unsigned int k = 1; k <= prm.max_nonlinear_iterations; ++k)
       {
         report.nonlinear_iterations = k;
-        previous_eps = eps_m;
-        previous_u   = u;
+        previous_eps   = eps_m;
+        previous_u     = u;
+        previous_theta = theta;
         try
           {
             if (k == 1)
@@ -440,6 +456,8 @@ namespace flotsam::continuum
             report.linear_iterations += solve_pressure_correction(dt);
             correct_velocities();
             report.linear_iterations += transport_medium_fraction(dt);
+            if (granular_temperature_pde)
+              report.linear_iterations += solve_granular_temperature(dt);
           }
         catch (const SolverControl::NoConvergence &e)
           {
@@ -455,14 +473,17 @@ namespace flotsam::continuum
 
         // Bounds and change over the iteration (max norms, all ranks).
         double eps_min = 1., eps_max = 0., d_eps = 0., d_u = 0., u_max = 0.;
+        double d_theta = 0., theta_max = 0.;
         bool   finite  = true;
         for (const auto i : owned_s)
           {
             const double e = eps_m(i);
-            finite  = finite && std::isfinite(e);
+            finite  = finite && std::isfinite(e) && std::isfinite(theta(i));
             eps_min = std::min(eps_min, e);
             eps_max = std::max(eps_max, e);
             d_eps   = std::max(d_eps, std::abs(e - previous_eps(i)));
+            d_theta   = std::max(d_theta, std::abs(theta(i) - previous_theta(i)));
+            theta_max = std::max(theta_max, double(theta(i)));
           }
         for (const auto i : owned_v)
           {
@@ -476,6 +497,8 @@ namespace flotsam::continuum
         d_eps   = Utilities::MPI::max(d_eps, comm);
         d_u     = Utilities::MPI::max(d_u, comm);
         u_max   = Utilities::MPI::max(u_max, comm);
+        d_theta   = Utilities::MPI::max(d_theta, comm);
+        theta_max = Utilities::MPI::max(theta_max, comm);
         if (!finite)
           {
             report.failure = "the solution is not finite";
@@ -489,9 +512,13 @@ namespace flotsam::continuum
                              std::to_string(eps_max);
             break;
           }
+        // The algebraic and constant Theta are closures: they do not move
+        // between iterations, and this test passes for them.
         if (d_eps < prm.volume_fraction_tolerance &&
             d_u < prm.velocity_tolerance *
-                    std::max(u_max, prm.inlet_superficial_velocity))
+                    std::max(u_max, prm.inlet_superficial_velocity) &&
+            (!granular_temperature_pde ||
+             d_theta <= prm.velocity_tolerance * theta_max))
           {
             report.accepted              = true;
             report.clipped_mass_fraction = clipped_mass_fraction;
@@ -502,7 +529,11 @@ namespace flotsam::continuum
           report.failure = "no convergence in " + std::to_string(k) +
                            " outer iterations (max change of eps_m " +
                            std::to_string(d_eps) + ", of velocity " +
-                           std::to_string(d_u) + " m/s)";
+                           std::to_string(d_u) + " m/s" +
+                           (granular_temperature_pde ?
+                              ", of Theta " + std::to_string(d_theta) + " m^2/s^2" :
+                              std::string()) +
+                           ")";
       }
     restore_old_state();
     return report;
@@ -740,6 +771,8 @@ namespace flotsam::continuum
         e *= mass_before_transfer / mass_after;
         eps_m = e;
       }
+    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+      update_kinetic_pressure();
     accept_new_state();
     return defect;
   }

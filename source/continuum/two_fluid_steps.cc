@@ -15,6 +15,8 @@
 #include <flotsam/continuum/manufactured_solution.h>
 #include <flotsam/continuum/two_fluid_solver.h>
 
+#include "discrete_operators.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -22,41 +24,9 @@ namespace flotsam::continuum
 {
   using namespace dealii;
 
-  namespace
-  {
-    // Discrete upwinding (Kuzmin & Turek 2002): add the smallest symmetric
-    // graph Laplacian that makes every off-diagonal entry non-positive, so
-    // the local operator is a Z-matrix with its column sums unchanged.
-    void
-    add_graph_viscosity(FullMatrix<double> &a)
-    {
-      for (unsigned int v = 0; v < a.m(); ++v)
-        for (unsigned int w = v + 1; w < a.n(); ++w)
-          {
-            const double d = std::max({0., a(v, w), a(w, v)});
-            a(v, w) -= d;
-            a(w, v) -= d;
-            a(v, v) += d;
-            a(w, w) += d;
-          }
-    }
-
-    unsigned int
-    solve_gmres(const TrilinosWrappers::SparseMatrix &matrix,
-                TrilinosWrappers::MPI::Vector        &x,
-                const TrilinosWrappers::MPI::Vector  &b,
-                const TrilinosWrappers::PreconditionBase &preconditioner,
-                const double                          tolerance)
-    {
-      SolverControl control(1000, std::max(tolerance * b.l2_norm(), 1e-300));
-      SolverGMRES<TrilinosWrappers::MPI::Vector> solver(
-        control,
-        // Right preconditioning: the stopping test sees the true residual.
-        SolverGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(50, true));
-      solver.solve(matrix, x, b, preconditioner);
-      return control.last_step();
-    }
-  } // namespace
+  using internal::add_graph_viscosity;
+  using internal::kinetic_theory_dilute_limit;
+  using internal::solve_gmres;
 
   template <int dim>
   const double *
@@ -132,7 +102,7 @@ namespace flotsam::continuum
     dealii::Vector<double> cell_rhs(n_v), l_vol(n_s), l_ag(n_s), l_am(n_s),
       l_drag(n_s), l_th(n_s), l_pk(n_s);
     std::vector<types::global_dof_index> dofs_s(n_s), dofs_v(n_v);
-    std::vector<double>                  e_q(n_q), ep_q(n_q);
+    std::vector<double>                  e_q(n_q), ep_q(n_q), th_q(n_q);
     std::vector<Tensor<1, dim>>          ug_q(n_q), um_q(n_q);
     std::vector<Tensor<2, dim>>          gug_q(n_q), gum_q(n_q);
     std::vector<SymmetricTensor<2, dim>> sym(n_v);
@@ -150,10 +120,8 @@ namespace flotsam::continuum
     const auto  &m          = prm.medium;
     const double eps_g_star = prm.packed_void_fraction();
     const double eps_g_min  = eps_g_star - prm.packing_tolerance;
-    // The algebraic Theta grows like 1/eps_m as eps_m -> 0 while the stress
-    // it gives vanishes; below this fraction the medium stress is zero, so
-    // that the empty freeboard gets neither infinite Theta nor viscosity.
-    constexpr double kinetic_theory_dilute_limit = 1e-4;
+    const bool   granular_temperature_pde =
+      prm.granular_temperature_model == GranularTemperatureModel::pde;
 
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -166,6 +134,8 @@ namespace flotsam::continuum
           vcell->get_dof_indices(dofs_v);
           fv_s.get_function_values(eps_m, e_q);
           fv_s.get_function_values(sources.eps_p, ep_q);
+          if (granular_temperature_pde)
+            fv_s.get_function_values(theta, th_q);
           fv_v[gas].get_function_values(u, ug_q);
           fv_v[medium].get_function_values(u, um_q);
           fv_v[gas].get_function_gradients(u, gug_q);
@@ -204,7 +174,9 @@ namespace flotsam::continuum
                 }
               else
                 {
-                  theta_q = prm.constant_granular_temperature;
+                  theta_q = granular_temperature_pde ?
+                              std::max(th_q[q], 0.) :
+                              prm.constant_granular_temperature;
                   p_kin   = closures::lun_granular_pressure(em, theta_q, g0, m);
                   // Lun's mu* and kappa* take beta_gm / eps_m.
                   const auto c = closures::lun_transport_coefficients(
@@ -317,8 +289,13 @@ namespace flotsam::continuum
     inertia_gas    = n_ag;
     inertia_medium = n_am;
     beta_gm        = n_beta;
-    theta          = n_th;
-    p_kinetic      = n_pk;
+    // With the PDE, Theta is a state and P_kin follows it node by node
+    // (update_kinetic_pressure); otherwise both are closures of t^n.
+    if (!granular_temperature_pde)
+      {
+        theta     = n_th;
+        p_kinetic = n_pk;
+      }
 
     momentum_rhs_fixed = rhs;
     momentum_preconditioner.initialize(matrix_v);

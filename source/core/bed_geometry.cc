@@ -70,7 +70,8 @@ namespace flotsam
     cells = {{1, 1, 1}};
     for (unsigned int d = 0; d < c.size() && d < 3; ++d)
       cells[d] = c[d];
-    if (static_bed_height >= height)
+    // A bed that fills the domain is allowed: closed-box tests use it.
+    if (static_bed_height > height)
       throw InputError("medium/initial bed height",
                        "the static bed (" + std::to_string(static_bed_height) +
                          " m) does not fit below the domain height (" +

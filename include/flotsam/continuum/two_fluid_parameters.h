@@ -13,7 +13,8 @@ namespace flotsam::continuum
   enum class GranularTemperatureModel
   {
     algebraic,
-    constant
+    constant,
+    pde
   };
 
   enum class MediumWallModel
@@ -41,6 +42,8 @@ namespace flotsam::continuum
     closures::DragSwitch       drag_switch;
     GranularTemperatureModel   granular_temperature_model;
     double                     constant_granular_temperature;
+    double                     initial_granular_temperature;
+    double                     granular_temperature_floor;
     MediumWallModel            wall_model;
 
     unsigned int max_nonlinear_iterations;

@@ -163,6 +163,12 @@ namespace flotsam::continuum
     {
       return eps_m;
     }
+    // Theta: the state of the pde model, the closure's nodal value otherwise.
+    const Vector &
+    granular_temperature() const
+    {
+      return theta;
+    }
     const Vector &
     pressure() const
     {
@@ -204,6 +210,13 @@ namespace flotsam::continuum
     transport_medium_fraction(double dt);
     double
     clip_and_rescale(Vector &eps) const;
+    // The granular energy equation (M7), positive by construction
+    // (granular_energy.cc); for the pde model only.
+    unsigned int
+    solve_granular_temperature(double dt);
+    // Nodal Lun P_kin of the current eps_m and Theta (pde model).
+    void
+    update_kinetic_pressure();
     void
     restore_old_state();
     void
@@ -230,15 +243,17 @@ namespace flotsam::continuum
     // Velocity dofs of each locally relevant scalar node, by component.
     std::vector<std::array<dealii::types::global_dof_index, 2 * dim>> node_velocity_dofs;
 
-    dealii::TrilinosWrappers::SparseMatrix matrix_v, matrix_p, matrix_e;
+    dealii::TrilinosWrappers::SparseMatrix matrix_v, matrix_p, matrix_e, matrix_t;
     dealii::TrilinosWrappers::PreconditionILU momentum_preconditioner;
     dealii::TrilinosWrappers::PreconditionAMG pressure_preconditioner;
     Vector                                    momentum_rhs_fixed; // owned
 
     // State (ghosted): the iterate and the last accepted time level.
     Vector eps_m, eps_m_old, p, p_old, u, u_old;
-    // Nodal closure values, lagged by one outer iteration (ghosted).
-    Vector theta, p_kinetic, solid_pressure, beta_gm;
+    // Theta is a state of the pde model (theta_old its accepted level) and
+    // a nodal closure value otherwise, like the rest, which are lagged by
+    // one outer iteration (ghosted).
+    Vector theta, theta_old, p_kinetic, solid_pressure, beta_gm;
     // Lumped quantities of the current momentum system (ghosted).
     // Per unit volume: a_k = eps_k rho_k / dt, the drag beta_gm, and the
     // partial-elimination coefficients d_g, d_m (NUMERICS.md appendix).

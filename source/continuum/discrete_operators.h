@@ -1,0 +1,57 @@
+// Helpers shared by the translation units of the two-fluid time step.
+// Private to source/continuum: it pulls in deal.II's solver headers.
+#ifndef flotsam_source_continuum_discrete_operators_h
+#define flotsam_source_continuum_discrete_operators_h
+
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_vector.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+
+#include <algorithm>
+
+namespace flotsam::continuum::internal
+{
+  // Discrete upwinding (Kuzmin & Turek 2002): add the smallest symmetric
+  // graph Laplacian that makes every off-diagonal entry non-positive, so
+  // the local operator is a Z-matrix with its row and column sums unchanged.
+  inline void
+  add_graph_viscosity(dealii::FullMatrix<double> &a)
+  {
+    for (unsigned int v = 0; v < a.m(); ++v)
+      for (unsigned int w = v + 1; w < a.n(); ++w)
+        {
+          const double d = std::max({0., a(v, w), a(w, v)});
+          a(v, w) -= d;
+          a(w, v) -= d;
+          a(v, v) += d;
+          a(w, w) += d;
+        }
+  }
+
+  inline unsigned int
+  solve_gmres(const dealii::TrilinosWrappers::SparseMatrix     &matrix,
+              dealii::TrilinosWrappers::MPI::Vector            &x,
+              const dealii::TrilinosWrappers::MPI::Vector      &b,
+              const dealii::TrilinosWrappers::PreconditionBase &preconditioner,
+              const double                                      tolerance)
+  {
+    using Vector = dealii::TrilinosWrappers::MPI::Vector;
+    dealii::SolverControl control(1000, std::max(tolerance * b.l2_norm(), 1e-300));
+    dealii::SolverGMRES<Vector> solver(
+      control,
+      // Right preconditioning: the stopping test sees the true residual.
+      typename dealii::SolverGMRES<Vector>::AdditionalData(50, true));
+    solver.solve(matrix, x, b, preconditioner);
+    return control.last_step();
+  }
+
+  // Below this medium fraction the kinetic-theory stress is zero: the
+  // algebraic Theta grows like 1/eps_m as eps_m -> 0 while the stress it
+  // gives vanishes, so the empty freeboard gets neither infinite Theta nor
+  // viscosity.
+  constexpr double kinetic_theory_dilute_limit = 1e-4;
+} // namespace flotsam::continuum::internal
+
+#endif

@@ -1,0 +1,188 @@
+// The granular energy step of the two-fluid time step (NUMERICS.md step 6,
+// MODEL.md M7; doc/theory/kinetic_theory.md).
+
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/fe/fe_values.h>
+
+#include <flotsam/closures/kinetic_theory.h>
+#include <flotsam/continuum/two_fluid_solver.h>
+
+#include "discrete_operators.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flotsam::continuum
+{
+  using namespace dealii;
+
+  // (M7) in the form that continuity of the medium gives it,
+  //   (3/2) rho_m eps_m (dTheta/dt + u_m . grad Theta)
+  //     = div(kappa_m grad Theta) + 2 mu_m D:D + lambda_m (div u_m)^2
+  //       - P_kin div u_m - gamma_m - 3 beta_gm Theta,
+  // backward Euler, with the coefficients of the current outer iterate.
+  // Every term is arranged so that the matrix is an M-matrix and the right
+  // side non-negative, which keeps Theta >= 0 whatever the step:
+  // - convection and conduction are upwinded by graph viscosity (their rows
+  //   sum to zero, so constants are kept);
+  // - the sinks are implicit and linear in the new Theta: gamma_m/Theta
+  //   (proportional to sqrt(Theta)), 3 beta_gm, and P_kin/Theta div u_m
+  //   where the medium expands (P_kin/Theta does not depend on Theta);
+  // - the sources are the viscous production, which is >= 0 for every
+  //   strain (D:D >= (div u)^2/dim), and -P_kin div u_m where it compresses;
+  // - time derivative, sinks and sources are lumped to the nodes.
+  // The walls are adiabatic (zero flux); the Johnson-Jackson wall flux
+  // would enter as a boundary source and sink of the same signs.
+  template <int dim>
+  unsigned int
+  TwoFluidSolver<dim>::solve_granular_temperature(const double dt)
+  {
+    TimerOutput::Scope t(timer, "continuum: granular temperature");
+    const auto &m   = prm.medium;
+    const double eta = 0.5 * (1. + m.restitution);
+
+    matrix_t = 0.;
+    Vector lumped_diagonal, lumped_rhs;
+    for (Vector *v : {&lumped_diagonal, &lumped_rhs})
+      v->reinit(owned_s, relevant_s, comm, /*vector_writable=*/true);
+
+    const QGauss<dim> quad(2);
+    FEValues<dim>     fv_s(mapping, fe_scalar, quad,
+                       update_values | update_gradients | update_JxW_values);
+    const unsigned int n_s = fe_scalar.n_dofs_per_cell(), n_q = quad.size();
+    FullMatrix<double>     cell_matrix(n_s, n_s);
+    dealii::Vector<double> l_diag(n_s), l_rhs(n_s);
+    std::vector<types::global_dof_index> dofs_s(n_s);
+    std::vector<Tensor<1, dim>> u_node(n_s);
+    std::vector<double> e_q(n_q), th_q(n_q), th_old_q(n_q), beta_q(n_q);
+
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fv_s.reinit(cell);
+          cell->get_dof_indices(dofs_s);
+          fv_s.get_function_values(eps_m, e_q);
+          fv_s.get_function_values(theta, th_q);
+          fv_s.get_function_values(theta_old, th_old_q);
+          fv_s.get_function_values(beta_gm, beta_q);
+          for (unsigned int j = 0; j < n_s; ++j)
+            {
+              const auto &vd = node_velocity_dofs[relevant_s.index_within_set(dofs_s[j])];
+              for (unsigned int a = 0; a < dim; ++a)
+                u_node[j][a] = u(vd[dim + a]);
+            }
+          cell_matrix = 0.;
+          l_diag      = 0.;
+          l_rhs       = 0.;
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double em    = std::clamp(e_q[q], 0., 1.);
+              const double e_eff = std::max(em, prm.dilute_limit);
+              const double th    = std::max(th_q[q], prm.granular_temperature_floor);
+              const double JxW   = fv_s.JxW(q);
+              Tensor<1, dim> u_q;
+              Tensor<2, dim> grad_u;
+              for (unsigned int j = 0; j < n_s; ++j)
+                {
+                  u_q += fv_s.shape_value(j, q) * u_node[j];
+                  grad_u += outer_product(u_node[j], fv_s.shape_grad(j, q));
+                }
+              const double capacity = 1.5 * m.density * e_eff;
+
+              double kappa = 0., source = 0., sink = 3. * std::max(beta_q[q], 0.);
+              if (em >= internal::kinetic_theory_dilute_limit)
+                {
+                  const double g0 = closures::radial_distribution_function(em, m);
+                  const auto   c  = closures::lun_transport_coefficients(
+                    em, th, g0, std::max(beta_q[q], 0.) / e_eff, m);
+                  double div = 0., DD = 0.;
+                  for (unsigned int a = 0; a < dim; ++a)
+                    {
+                      div += grad_u[a][a];
+                      for (unsigned int b = 0; b < dim; ++b)
+                        {
+                          const double d = 0.5 * (grad_u[a][b] + grad_u[b][a]);
+                          DD += d * d;
+                        }
+                    }
+                  // P_kin / Theta and gamma_m / Theta: linear in the new Theta.
+                  const double p_per_theta = m.density * em * (1. + 4. * eta * em * g0);
+                  const double gamma_per_theta =
+                    closures::lun_collisional_dissipation(em, th, g0, m) / th;
+                  kappa  = c.kappa;
+                  source = std::max(2. * c.mu * DD + c.lambda * div * div, 0.) +
+                           p_per_theta * th * std::max(-div, 0.);
+                  sink += gamma_per_theta + p_per_theta * std::max(div, 0.);
+                }
+
+              for (unsigned int i = 0; i < n_s; ++i)
+                {
+                  const double phi = fv_s.shape_value(i, q);
+                  l_diag[i] += (capacity / dt + sink) * phi * JxW;
+                  l_rhs[i] += (capacity / dt * std::max(th_old_q[q], 0.) + source) * phi * JxW;
+                  for (unsigned int j = 0; j < n_s; ++j)
+                    cell_matrix(i, j) +=
+                      (phi * capacity * (u_q * fv_s.shape_grad(j, q)) +
+                       kappa * (fv_s.shape_grad(i, q) * fv_s.shape_grad(j, q))) *
+                      JxW;
+                }
+            }
+          internal::add_graph_viscosity(cell_matrix);
+          constraints_s.distribute_local_to_global(cell_matrix, dofs_s, matrix_t);
+          constraints_s.distribute_local_to_global(l_diag, dofs_s, lumped_diagonal);
+          constraints_s.distribute_local_to_global(l_rhs, dofs_s, lumped_rhs);
+        }
+    matrix_t.compress(VectorOperation::add);
+    lumped_diagonal.compress(VectorOperation::add);
+    lumped_rhs.compress(VectorOperation::add);
+
+    // The lumped terms go in after the hanging-node condensation, as in
+    // the eps_m transport, so that the M-matrix property survives it.
+    Vector rhs(owned_s, comm);
+    for (const auto i : owned_s)
+      {
+        matrix_t.add(i, i, lumped_diagonal(i));
+        if (!constraints_s.is_constrained(i))
+          rhs(i) = lumped_rhs(i);
+      }
+    matrix_t.compress(VectorOperation::add);
+    rhs.compress(VectorOperation::insert);
+
+    TrilinosWrappers::PreconditionILU ilu;
+    ilu.initialize(matrix_t);
+    Vector solution(owned_s, comm);
+    solution = theta;
+    const unsigned int its =
+      internal::solve_gmres(matrix_t, solution, rhs, ilu, prm.linear_tolerance);
+    for (const auto i : owned_s)
+      solution(i) = std::max(double(solution(i)), prm.granular_temperature_floor);
+    solution.compress(VectorOperation::insert);
+    constraints_s.distribute(solution);
+    theta = solution;
+    update_kinetic_pressure();
+    return its;
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::update_kinetic_pressure()
+  {
+    Vector owned(owned_s, comm);
+    for (const auto i : owned_s)
+      {
+        const double em = std::clamp(double(eps_m(i)), 0., 1.);
+        owned(i) = em < internal::kinetic_theory_dilute_limit ?
+                     0. :
+                     closures::lun_granular_pressure(
+                       em, theta(i), closures::radial_distribution_function(em, prm.medium),
+                       prm.medium);
+      }
+    owned.compress(VectorOperation::insert);
+    constraints_s.distribute(owned);
+    p_kinetic = owned;
+  }
+
+  template class TwoFluidSolver<2>;
+  template class TwoFluidSolver<3>;
+} // namespace flotsam::continuum
