@@ -10,6 +10,8 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 namespace flotsam::continuum::internal
 {
@@ -38,7 +40,12 @@ namespace flotsam::continuum::internal
               const double                                      tolerance)
   {
     using Vector = dealii::TrilinosWrappers::MPI::Vector;
-    dealii::SolverControl control(1000, std::max(tolerance * b.l2_norm(), 1e-300));
+    // A diverging outer iteration shows up here first; it is a rejected
+    // step, not a breakdown inside GMRES (which asserts in debug mode).
+    const double b_norm = b.l2_norm();
+    if (!std::isfinite(b_norm) || !std::isfinite(matrix.frobenius_norm()))
+      throw std::runtime_error("the system is not finite (diverging iteration)");
+    dealii::SolverControl control(1000, std::max(tolerance * b_norm, 1e-300));
     dealii::SolverGMRES<Vector> solver(
       control,
       // Right preconditioning: the stopping test sees the true residual.

@@ -7,6 +7,7 @@
 
 #include <flotsam/closures/kinetic_theory.h>
 #include <flotsam/continuum/two_fluid_solver.h>
+#include <flotsam/core/bed_geometry.h>
 
 #include "discrete_operators.h"
 
@@ -32,8 +33,8 @@ namespace flotsam::continuum
   // - the sources are the viscous production, which is >= 0 for every
   //   strain (D:D >= (div u)^2/dim), and -P_kin div u_m where it compresses;
   // - time derivative, sinks and sources are lumped to the nodes.
-  // The walls are adiabatic (zero flux); the Johnson-Jackson wall flux
-  // would enter as a boundary source and sink of the same signs.
+  // Free-slip and no-slip walls are adiabatic (zero flux); Johnson-Jackson
+  // walls add their flux as a lumped boundary source and implicit sink.
   template <int dim>
   unsigned int
   TwoFluidSolver<dim>::solve_granular_temperature(const double dt)
@@ -56,6 +57,13 @@ namespace flotsam::continuum
     std::vector<types::global_dof_index> dofs_s(n_s);
     std::vector<Tensor<1, dim>> u_node(n_s);
     std::vector<double> e_q(n_q), th_q(n_q), th_old_q(n_q), beta_q(n_q);
+    // Johnson-Jackson walls: slip heating is a source, the inelastic wall
+    // collisions a sink proportional to Theta^{3/2}, taken implicitly.
+    const bool johnson_jackson = prm.wall_model == MediumWallModel::johnson_jackson;
+    const QGauss<dim - 1> face_quad(2);
+    FEFaceValues<dim>     ffv(mapping, fe_scalar, face_quad,
+                          update_values | update_normal_vectors | update_JxW_values);
+    std::vector<double>   e_face(face_quad.size()), th_face(face_quad.size());
 
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -128,6 +136,35 @@ namespace flotsam::continuum
                       JxW;
                 }
             }
+          if (johnson_jackson && cell->at_boundary())
+            for (const unsigned int f : cell->face_indices())
+              if (cell->face(f)->at_boundary() &&
+                  cell->face(f)->boundary_id() == boundary_id::wall)
+                {
+                  ffv.reinit(cell, f);
+                  ffv.get_function_values(eps_m, e_face);
+                  ffv.get_function_values(theta, th_face);
+                  for (unsigned int q = 0; q < face_quad.size(); ++q)
+                    {
+                      Tensor<1, dim> u_q;
+                      for (unsigned int j = 0; j < n_s; ++j)
+                        u_q += ffv.shape_value(j, q) * u_node[j];
+                      const Tensor<1, dim> &n    = ffv.normal_vector(q);
+                      const Tensor<1, dim>  slip = u_q - (u_q * n) * n;
+                      const double em = std::clamp(e_face[q], 0., 1.);
+                      const double th =
+                        std::max(th_face[q], prm.granular_temperature_floor);
+                      const auto flux = closures::johnson_jackson_energy_flux(
+                        em, th, closures::radial_distribution_function(em, m),
+                        slip.norm(), prm.specularity, prm.wall_restitution, m);
+                      for (unsigned int i = 0; i < n_s; ++i)
+                        {
+                          const double phi = ffv.shape_value(i, q) * ffv.JxW(q);
+                          l_rhs[i] += flux.production * phi;
+                          l_diag[i] += flux.dissipation / th * phi;
+                        }
+                    }
+                }
           internal::add_graph_viscosity(cell_matrix);
           constraints_s.distribute_local_to_global(cell_matrix, dofs_s, matrix_t);
           constraints_s.distribute_local_to_global(l_diag, dofs_s, lumped_diagonal);

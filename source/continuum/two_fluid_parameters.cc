@@ -78,9 +78,19 @@ namespace flotsam::continuum
                       "Ergun to Wen-Yu at eps_g = 0.8; gidaspow blended uses "
                       "the arctan blend of Huilin & Gidaspow (2003) [-].");
     prm.declare_entry("wall model", "free slip",
-                      Patterns::Selection("free slip|no slip"),
-                      "Medium velocity condition on the side walls; the gas "
-                      "has no slip there [-].");
+                      Patterns::Selection("free slip|no slip|johnson jackson"),
+                      "Medium velocity condition on the side walls: johnson "
+                      "jackson is the partial slip of Johnson & Jackson "
+                      "(1987) with its granular energy flux (MODEL.md 3.3; "
+                      "with the algebraic or constant Theta only the slip "
+                      "acts); free slip and no slip are adiabatic for Theta. "
+                      "The medium has no slip on the distributor [-].");
+    prm.declare_entry("specularity coefficient", "0.05", Patterns::Double(0., 1.),
+                      "Johnson-Jackson specularity phi': the fraction of "
+                      "wall collisions that transfer tangential momentum "
+                      "[-].");
+    prm.declare_entry("wall restitution coefficient", "0.2", Patterns::Double(0., 1.),
+                      "Johnson-Jackson particle-wall restitution e_w [-].");
     prm.leave_subsection();
 
     prm.enter_subsection("continuum");
@@ -144,8 +154,12 @@ namespace flotsam::continuum
     drag_switch = prm.get("drag model") == "gidaspow" ?
                     closures::DragSwitch::sharp :
                     closures::DragSwitch::arctan_blend;
-    wall_model = prm.get("wall model") == "free slip" ? MediumWallModel::free_slip :
-                                                        MediumWallModel::no_slip;
+    const std::string wall = prm.get("wall model");
+    wall_model       = wall == "free slip" ? MediumWallModel::free_slip :
+                       wall == "no slip"   ? MediumWallModel::no_slip :
+                                             MediumWallModel::johnson_jackson;
+    specularity      = prm.get_double("specularity coefficient");
+    wall_restitution = prm.get_double("wall restitution coefficient");
     prm.leave_subsection();
 
     prm.enter_subsection("continuum");

@@ -152,6 +152,16 @@ namespace flotsam::continuum
                 dofs[c] = vcell->vertex_dof_index(v, c);
             }
         }
+    node_velocity_lids.resize(node_velocity_dofs.size());
+    for (unsigned int k = 0; k < node_velocity_dofs.size(); ++k)
+      for (unsigned int c = 0; c < n_velocity_components; ++c)
+        node_velocity_lids[k][c] = relevant_v.index_within_set(node_velocity_dofs[k][c]);
+    cell_scalar_lids.assign(tria.n_active_cells(), {});
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const unsigned int v : cell->vertex_indices())
+          cell_scalar_lids[cell->active_cell_index()][v] =
+            relevant_s.index_within_set(cell->vertex_dof_index(v, 0));
 
     constraints_s.clear();
     constraints_s.reinit(relevant_s);
@@ -262,7 +272,7 @@ namespace flotsam::continuum
                         value = prm.inlet_superficial_velocity / eps_g;
                       const bool slip =
                         gas_component ? prm.gas_wall_slip :
-                                        prm.wall_model == MediumWallModel::free_slip;
+                                        prm.wall_model != MediumWallModel::no_slip;
                       if (!inlet && slip)
                         fixed = (axis == normal_axis);
                       const types::global_dof_index dof = cell->vertex_dof_index(v, c);

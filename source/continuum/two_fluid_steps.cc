@@ -122,6 +122,7 @@ namespace flotsam::continuum
     const double eps_g_min  = eps_g_star - prm.packing_tolerance;
     const bool   granular_temperature_pde =
       prm.granular_temperature_model == GranularTemperatureModel::pde;
+    const bool johnson_jackson = prm.wall_model == MediumWallModel::johnson_jackson;
 
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -252,6 +253,8 @@ namespace flotsam::continuum
               cell_rhs(i) += inertia * u_old(dofs_v[i]) +
                              sources.drag_force(dofs_v[i]) * l_vol[v];
             }
+          if (johnson_jackson && cell->at_boundary())
+            add_johnson_jackson_friction(cell, local_dof, cell_matrix);
           constraints_v.distribute_local_to_global(cell_matrix, cell_rhs, dofs_v,
                                                    matrix_v, rhs);
           constraints_s.distribute_local_to_global(l_vol, dofs_s, vol);
@@ -299,6 +302,42 @@ namespace flotsam::continuum
 
     momentum_rhs_fixed = rhs;
     momentum_preconditioner.initialize(matrix_v);
+  }
+
+  // Johnson & Jackson (1987) wall shear: the traction -c_w u_slip on the
+  // medium at the side walls, lumped onto the wall nodes (implicit, with
+  // c_w of eps_m and Theta at t^n). It is added to every medium component:
+  // the normal one is constrained to zero, so only the slip feels it.
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::add_johnson_jackson_friction(
+    const typename DoFHandler<dim>::active_cell_iterator &cell,
+    const std::vector<std::array<unsigned int, 2 * dim>> &local_dof,
+    FullMatrix<double>                                   &cell_matrix) const
+  {
+    const QGauss<dim - 1> face_quad(2);
+    FEFaceValues<dim> ffv(mapping, fe_scalar, face_quad, update_values | update_JxW_values);
+    std::vector<double> e_q(face_quad.size()), th_q(face_quad.size());
+    for (const unsigned int f : cell->face_indices())
+      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == boundary_id::wall)
+        {
+          ffv.reinit(cell, f);
+          ffv.get_function_values(eps_m, e_q);
+          ffv.get_function_values(theta, th_q);
+          for (unsigned int q = 0; q < face_quad.size(); ++q)
+            {
+              const double em = std::clamp(e_q[q], 0., 1.);
+              const double c_w = closures::johnson_jackson_slip_coefficient(
+                em, th_q[q], closures::radial_distribution_function(em, prm.medium),
+                prm.specularity, prm.medium);
+              for (unsigned int v = 0; v < fe_scalar.n_dofs_per_cell(); ++v)
+                for (unsigned int a = 0; a < dim; ++a)
+                  {
+                    const unsigned int i = local_dof[v][dim + a];
+                    cell_matrix(i, i) += c_w * ffv.shape_value(v, q) * ffv.JxW(q);
+                  }
+            }
+        }
   }
 
   // Right side of the momentum predictor: the fixed part plus the pressure,

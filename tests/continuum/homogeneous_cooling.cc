@@ -77,7 +77,7 @@ main(int argc, char **argv)
       const double haff = theta_0 / std::pow(1. + t / tau, 2);
       test::check_relative("Theta at t = " + std::to_string(t).substr(0, 6) +
                              " s [m^2/s^2]",
-                           theta_range().second, haff, 0.01);
+                           theta_range().second, haff, 0.01, 3);
     }
   test::check_below("largest (max - min)/max of Theta over the run", spread, 1e-8);
   const auto d = bed.solver->diagnostics();

@@ -20,7 +20,8 @@ namespace flotsam::continuum
   enum class MediumWallModel
   {
     free_slip,
-    no_slip
+    no_slip,
+    johnson_jackson
   };
 
   // The gas and medium continua (MODEL.md sections 2, 3) and the settings
@@ -45,6 +46,8 @@ namespace flotsam::continuum
     double                     initial_granular_temperature;
     double                     granular_temperature_floor;
     MediumWallModel            wall_model;
+    double                     specularity;      // phi' of Johnson-Jackson [-]
+    double                     wall_restitution; // e_w of Johnson-Jackson [-]
 
     unsigned int max_nonlinear_iterations;
     double       volume_fraction_tolerance;

@@ -31,6 +31,8 @@ namespace dealii
 {
   template <int dim, int spacedim>
   class DataOut;
+  template <typename number>
+  class FullMatrix;
   namespace parallel::distributed
   {
     template <int dim, typename VectorType, int spacedim>
@@ -195,6 +197,11 @@ namespace flotsam::continuum
     void
     assemble_momentum_matrix(double dt);
     void
+    add_johnson_jackson_friction(
+      const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+      const std::vector<std::array<unsigned int, 2 * dim>>         &local_dof,
+      dealii::FullMatrix<double>                                   &cell_matrix) const;
+    void
     assemble_pressure_matrix();
     unsigned int
     solve_momentum_predictor();
@@ -242,6 +249,20 @@ namespace flotsam::continuum
 
     // Velocity dofs of each locally relevant scalar node, by component.
     std::vector<std::array<dealii::types::global_dof_index, 2 * dim>> node_velocity_dofs;
+    // The same as positions in the local storage of the ghosted velocity
+    // vectors, and the local positions of the scalar nodes of each locally
+    // owned cell (by active cell index, in vertex order): the cell loops
+    // read the state through these, without an index search or a
+    // temporary per access (local_values()).
+    std::vector<std::array<unsigned int, 2 * dim>>     node_velocity_lids;
+    std::vector<std::array<unsigned int, (1u << dim)>> cell_scalar_lids;
+    // The local storage of a ghosted vector, in the order of relevant_s
+    // (scalars) or relevant_v (velocities).
+    static const double *
+    local_values(const Vector &v)
+    {
+      return v.trilinos_vector()[0];
+    }
 
     dealii::TrilinosWrappers::SparseMatrix matrix_v, matrix_p, matrix_e, matrix_t;
     dealii::TrilinosWrappers::PreconditionILU momentum_preconditioner;
