@@ -3,6 +3,10 @@
 #ifndef flotsam_source_continuum_discrete_operators_h
 #define flotsam_source_continuum_discrete_operators_h
 
+#include <deal.II/base/tensor.h>
+
+#include <deal.II/fe/fe_values.h>
+
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -10,6 +14,7 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -52,6 +57,54 @@ namespace flotsam::continuum::internal
       typename dealii::SolverGMRES<Vector>::AdditionalData(50, true));
     solver.solve(matrix, x, b, preconditioner);
     return control.last_step();
+  }
+
+  // Interpolation of nodal values x (vertex order, Q1) at quadrature point q.
+  template <int dim, std::size_t n>
+  inline double
+  value_at(const dealii::FEValues<dim> &fv, const std::array<double, n> &x, const unsigned int q)
+  {
+    double r = 0.;
+    for (unsigned int v = 0; v < n; ++v)
+      r += x[v] * fv.shape_value(v, q);
+    return r;
+  }
+
+  template <int dim, std::size_t n>
+  inline dealii::Tensor<1, dim>
+  gradient_at(const dealii::FEValues<dim>   &fv,
+              const std::array<double, n>   &x,
+              const unsigned int             q)
+  {
+    dealii::Tensor<1, dim> r;
+    for (unsigned int v = 0; v < n; ++v)
+      r += x[v] * fv.shape_grad(v, q);
+    return r;
+  }
+
+  template <int dim, std::size_t n>
+  inline dealii::Tensor<1, dim>
+  value_at(const dealii::FEValues<dim>                   &fv,
+           const std::array<dealii::Tensor<1, dim>, n>   &x,
+           const unsigned int                             q)
+  {
+    dealii::Tensor<1, dim> r;
+    for (unsigned int v = 0; v < n; ++v)
+      r += fv.shape_value(v, q) * x[v];
+    return r;
+  }
+
+  // grad u = sum_v u_v (x) grad phi_v.
+  template <int dim, std::size_t n>
+  inline dealii::Tensor<2, dim>
+  gradient_at(const dealii::FEValues<dim>                 &fv,
+              const std::array<dealii::Tensor<1, dim>, n> &x,
+              const unsigned int                           q)
+  {
+    dealii::Tensor<2, dim> r;
+    for (unsigned int v = 0; v < n; ++v)
+      r += dealii::outer_product(x[v], fv.shape_grad(v, q));
+    return r;
   }
 
   // Below this medium fraction the kinetic-theory stress is zero: the

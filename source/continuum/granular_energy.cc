@@ -55,8 +55,12 @@ namespace flotsam::continuum
     FullMatrix<double>     cell_matrix(n_s, n_s);
     dealii::Vector<double> l_diag(n_s), l_rhs(n_s);
     std::vector<types::global_dof_index> dofs_s(n_s);
-    std::vector<Tensor<1, dim>> u_node(n_s);
+    std::array<Tensor<1, dim>, 1u << dim> u_node;
+    std::array<double, 1u << dim>         e_v, th_v, th_old_v, beta_v;
     std::vector<double> e_q(n_q), th_q(n_q), th_old_q(n_q), beta_q(n_q);
+    const double *e_l = local_values(eps_m), *th_l = local_values(theta),
+                 *th_old_l = local_values(theta_old), *beta_l = local_values(beta_gm),
+                 *u_l = local_values(u);
     // Johnson-Jackson walls: slip heating is a source, the inelastic wall
     // collisions a sink proportional to Theta^{3/2}, taken implicitly.
     const bool johnson_jackson = prm.wall_model == MediumWallModel::johnson_jackson;
@@ -70,15 +74,24 @@ namespace flotsam::continuum
         {
           fv_s.reinit(cell);
           cell->get_dof_indices(dofs_s);
-          fv_s.get_function_values(eps_m, e_q);
-          fv_s.get_function_values(theta, th_q);
-          fv_s.get_function_values(theta_old, th_old_q);
-          fv_s.get_function_values(beta_gm, beta_q);
+          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
           for (unsigned int j = 0; j < n_s; ++j)
             {
-              const auto &vd = node_velocity_dofs[relevant_s.index_within_set(dofs_s[j])];
+              const unsigned int k = lid[j];
+              e_v[j]      = e_l[k];
+              th_v[j]     = th_l[k];
+              th_old_v[j] = th_old_l[k];
+              beta_v[j]   = beta_l[k];
+              const auto &vl = node_velocity_lids[k];
               for (unsigned int a = 0; a < dim; ++a)
-                u_node[j][a] = u(vd[dim + a]);
+                u_node[j][a] = u_l[vl[dim + a]];
+            }
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              e_q[q]      = internal::value_at(fv_s, e_v, q);
+              th_q[q]     = internal::value_at(fv_s, th_v, q);
+              th_old_q[q] = internal::value_at(fv_s, th_old_v, q);
+              beta_q[q]   = internal::value_at(fv_s, beta_v, q);
             }
           cell_matrix = 0.;
           l_diag      = 0.;
@@ -89,13 +102,8 @@ namespace flotsam::continuum
               const double e_eff = std::max(em, prm.dilute_limit);
               const double th    = std::max(th_q[q], prm.granular_temperature_floor);
               const double JxW   = fv_s.JxW(q);
-              Tensor<1, dim> u_q;
-              Tensor<2, dim> grad_u;
-              for (unsigned int j = 0; j < n_s; ++j)
-                {
-                  u_q += fv_s.shape_value(j, q) * u_node[j];
-                  grad_u += outer_product(u_node[j], fv_s.shape_grad(j, q));
-                }
+              const Tensor<1, dim> u_q    = internal::value_at(fv_s, u_node, q);
+              const Tensor<2, dim> grad_u = internal::gradient_at(fv_s, u_node, q);
               const double capacity = 1.5 * m.density * e_eff;
 
               double kappa = 0., source = 0., sink = 3. * std::max(beta_q[q], 0.);

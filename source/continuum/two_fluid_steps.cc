@@ -25,8 +25,10 @@ namespace flotsam::continuum
   using namespace dealii;
 
   using internal::add_graph_viscosity;
+  using internal::gradient_at;
   using internal::kinetic_theory_dilute_limit;
   using internal::solve_gmres;
+  using internal::value_at;
 
   template <int dim>
   const double *
@@ -92,8 +94,6 @@ namespace flotsam::continuum
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
-    FEValues<dim>     fv_v(mapping, fe_velocity, quad, update_values | update_gradients);
-    const FEValuesExtractors::Vector gas(0), medium(dim);
     const unsigned int n_s = fe_scalar.n_dofs_per_cell();
     const unsigned int n_v = fe_velocity.n_dofs_per_cell();
     const unsigned int n_q = quad.size();
@@ -105,8 +105,14 @@ namespace flotsam::continuum
     std::vector<double>                  e_q(n_q), ep_q(n_q), th_q(n_q);
     std::vector<Tensor<1, dim>>          ug_q(n_q), um_q(n_q);
     std::vector<Tensor<2, dim>>          gug_q(n_q), gum_q(n_q);
-    std::vector<SymmetricTensor<2, dim>> sym(n_v);
-    std::vector<double>                  div(n_v);
+    std::array<double, 1u << dim>         e_v, ep_v, th_v;
+    std::array<Tensor<1, dim>, 1u << dim> ug_v, um_v;
+    const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
+                 *th_l = local_values(theta), *u_l = local_values(u),
+                 *u_old_l = local_values(u_old),
+                 *f_l = local_values(sources.drag_force),
+                 *kg_l = local_values(sources.drag_coefficient_gas),
+                 *km_l = local_values(sources.drag_coefficient_medium);
     // Local velocity dof of (component, vertex), and the reverse.
     std::vector<unsigned int> comp(n_v), vertex(n_v);
     std::vector<std::array<unsigned int, 2 * dim>> local_dof(n_s);
@@ -130,17 +136,32 @@ namespace flotsam::continuum
           const typename DoFHandler<dim>::active_cell_iterator vcell(
             &tria, cell->level(), cell->index(), &dof_velocity);
           fv_s.reinit(cell);
-          fv_v.reinit(vcell);
           cell->get_dof_indices(dofs_s);
           vcell->get_dof_indices(dofs_v);
-          fv_s.get_function_values(eps_m, e_q);
-          fv_s.get_function_values(sources.eps_p, ep_q);
-          if (granular_temperature_pde)
-            fv_s.get_function_values(theta, th_q);
-          fv_v[gas].get_function_values(u, ug_q);
-          fv_v[medium].get_function_values(u, um_q);
-          fv_v[gas].get_function_gradients(u, gug_q);
-          fv_v[medium].get_function_gradients(u, gum_q);
+          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
+          for (unsigned int v = 0; v < n_s; ++v)
+            {
+              const unsigned int k = lid[v];
+              e_v[v]  = e_l[k];
+              ep_v[v] = ep_l[k];
+              th_v[v] = th_l[k];
+              const auto &vl = node_velocity_lids[k];
+              for (unsigned int a = 0; a < dim; ++a)
+                {
+                  ug_v[v][a] = u_l[vl[a]];
+                  um_v[v][a] = u_l[vl[dim + a]];
+                }
+            }
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              e_q[q]   = value_at(fv_s, e_v, q);
+              ep_q[q]  = value_at(fv_s, ep_v, q);
+              th_q[q]  = value_at(fv_s, th_v, q);
+              ug_q[q]  = value_at(fv_s, ug_v, q);
+              um_q[q]  = value_at(fv_s, um_v, q);
+              gug_q[q] = gradient_at(fv_s, ug_v, q);
+              gum_q[q] = gradient_at(fv_s, um_v, q);
+            }
 
           cell_matrix = 0.;
           conv_g      = 0.;
@@ -213,24 +234,27 @@ namespace flotsam::continuum
                     }
                 }
 
+              // The shape function of component a (of either phase) at
+              // vertex v is e_a phi_v: its symmetric gradient is
+              // S = (e_a (x) g_v + g_v (x) e_a)/2 and its divergence g_v[a],
+              // so S_i : S_j = (delta_ab g_v.g_w + g_v[b] g_w[a])/2.
               for (unsigned int i = 0; i < n_v; ++i)
                 {
-                  const bool is_gas = comp[i] < dim;
-                  sym[i] = is_gas ? fv_v[gas].symmetric_gradient(i, q) :
-                                    fv_v[medium].symmetric_gradient(i, q);
-                  div[i] = is_gas ? fv_v[gas].divergence(i, q) :
-                                    fv_v[medium].divergence(i, q);
+                  const bool            is_gas = comp[i] < dim;
+                  const unsigned int    a      = comp[i] % dim;
+                  const Tensor<1, dim> &g_v    = fv_s.shape_grad(vertex[i], q);
+                  const double two_mu = 2. * (is_gas ? mu_g : mu_m) * JxW;
+                  const double lambda = (is_gas ? lambda_g : lambda_m) * JxW;
+                  for (unsigned int j = 0; j < n_v; ++j)
+                    if ((comp[j] < dim) == is_gas)
+                      {
+                        const unsigned int    b   = comp[j] % dim;
+                        const Tensor<1, dim> &g_w = fv_s.shape_grad(vertex[j], q);
+                        const double          SS =
+                          0.5 * ((a == b ? g_v * g_w : 0.) + g_v[b] * g_w[a]);
+                        cell_matrix(i, j) += two_mu * SS + lambda * g_v[a] * g_w[b];
+                      }
                 }
-              for (unsigned int i = 0; i < n_v; ++i)
-                for (unsigned int j = 0; j < n_v; ++j)
-                  if ((comp[i] < dim) == (comp[j] < dim))
-                    {
-                      const bool is_gas = comp[i] < dim;
-                      cell_matrix(i, j) +=
-                        (2. * (is_gas ? mu_g : mu_m) * (sym[i] * sym[j]) +
-                         (is_gas ? lambda_g : lambda_m) * div[i] * div[j]) *
-                        JxW;
-                    }
             }
 
           add_graph_viscosity(conv_g);
@@ -245,13 +269,11 @@ namespace flotsam::continuum
               // Lumped inertia, drag (implicit in both phases), particles.
               const double inertia = is_gas ? l_ag[v] : l_am[v];
               const double particle_coefficient =
-                (is_gas ? sources.drag_coefficient_gas(dofs_s[v]) :
-                          sources.drag_coefficient_medium(dofs_s[v])) *
-                l_vol[v];
+                (is_gas ? kg_l[lid[v]] : km_l[lid[v]]) * l_vol[v];
+              const unsigned int k_v = node_velocity_lids[lid[v]][comp[i]];
               cell_matrix(i, i) += inertia + l_drag[v] + particle_coefficient;
               cell_matrix(i, local_dof[v][(comp[i] + dim) % (2 * dim)]) -= l_drag[v];
-              cell_rhs(i) += inertia * u_old(dofs_v[i]) +
-                             sources.drag_force(dofs_v[i]) * l_vol[v];
+              cell_rhs(i) += inertia * u_old_l[k_v] + f_l[k_v] * l_vol[v];
             }
           if (johnson_jackson && cell->at_boundary())
             add_johnson_jackson_friction(cell, local_dof, cell_matrix);
@@ -358,6 +380,9 @@ namespace flotsam::continuum
     std::vector<double>                  e_q(n_q), ep_q(n_q);
     std::vector<Tensor<1, dim>>          gp_q(n_q), gpm_q(n_q);
     dealii::Vector<double>               f_q(n_velocity_components);
+    std::array<double, 1u << dim>        e_v, ep_v, p_v, pm_v;
+    const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
+                 *p_l = local_values(p), *pm_l = local_values(solid_pressure);
     const double eps_g_min = prm.packed_void_fraction() - prm.packing_tolerance;
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -366,10 +391,21 @@ namespace flotsam::continuum
             &tria, cell->level(), cell->index(), &dof_velocity);
           fv_s.reinit(cell);
           vcell->get_dof_indices(dofs_v);
-          fv_s.get_function_values(eps_m, e_q);
-          fv_s.get_function_values(sources.eps_p, ep_q);
-          fv_s.get_function_gradients(p, gp_q);
-          fv_s.get_function_gradients(solid_pressure, gpm_q);
+          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
+          for (unsigned int v = 0; v < e_v.size(); ++v)
+            {
+              e_v[v]  = e_l[lid[v]];
+              ep_v[v] = ep_l[lid[v]];
+              p_v[v]  = p_l[lid[v]];
+              pm_v[v] = pm_l[lid[v]];
+            }
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              e_q[q]   = value_at(fv_s, e_v, q);
+              ep_q[q]  = value_at(fv_s, ep_v, q);
+              gp_q[q]  = gradient_at(fv_s, p_v, q);
+              gpm_q[q] = gradient_at(fv_s, pm_v, q);
+            }
           cell_rhs = 0.;
           for (unsigned int q = 0; q < n_q; ++q)
             {
@@ -453,15 +489,30 @@ namespace flotsam::continuum
     FullMatrix<double> cell_matrix(n_s, n_s);
     std::vector<types::global_dof_index> dofs_s(n_s);
     std::vector<double> e_q(n_q), ep_q(n_q), dg_q(n_q), dm_q(n_q);
+    std::array<double, 1u << dim> e_v, ep_v, dg_v, dm_v;
+    const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
+                 *dg_l = local_values(correction_gas),
+                 *dm_l = local_values(correction_medium);
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fv_s.reinit(cell);
           cell->get_dof_indices(dofs_s);
-          fv_s.get_function_values(eps_m, e_q);
-          fv_s.get_function_values(sources.eps_p, ep_q);
-          fv_s.get_function_values(correction_gas, dg_q);
-          fv_s.get_function_values(correction_medium, dm_q);
+          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
+          for (unsigned int v = 0; v < n_s; ++v)
+            {
+              e_v[v]  = e_l[lid[v]];
+              ep_v[v] = ep_l[lid[v]];
+              dg_v[v] = dg_l[lid[v]];
+              dm_v[v] = dm_l[lid[v]];
+            }
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              e_q[q]  = value_at(fv_s, e_v, q);
+              ep_q[q] = value_at(fv_s, ep_v, q);
+              dg_q[q] = value_at(fv_s, dg_v, q);
+              dm_q[q] = value_at(fv_s, dm_v, q);
+            }
           cell_matrix = 0.;
           for (unsigned int q = 0; q < n_q; ++q)
             {
@@ -496,24 +547,9 @@ namespace flotsam::continuum
     const unsigned int n_s = fe_scalar.n_dofs_per_cell(), n_q = quad.size();
     dealii::Vector<double> cell_rhs(n_s);
     std::vector<types::global_dof_index> dofs_s(n_s);
-    std::vector<const std::array<types::global_dof_index, 2 * dim> *> node_dofs(n_s);
-    // The velocity fields are nodal like the scalars: interpolating them with
-    // the scalar shape functions gives the values of the velocity element
-    // and saves, on every cell, the reinit of an FEValues of the
-    // 2*dim-component system and its per-field extraction.
-    const auto interpolate = [&](const Vector                &f,
-                                 const unsigned int           first_component,
-                                 std::vector<Tensor<1, dim>> &values) {
-      std::fill(values.begin(), values.end(), Tensor<1, dim>());
-      for (unsigned int v = 0; v < n_s; ++v)
-        {
-          Tensor<1, dim> f_v;
-          for (unsigned int a = 0; a < dim; ++a)
-            f_v[a] = f((*node_dofs[v])[first_component + a]);
-          for (unsigned int q = 0; q < n_q; ++q)
-            values[q] += fv_s.shape_value(v, q) * f_v;
-        }
-    };
+    constexpr unsigned int n_nodes = 1u << dim;
+    std::array<double, n_nodes> p_v, e_v, ep_v, ep_old_v, dg_v, dm_v;
+    std::array<Tensor<1, dim>, n_nodes> ug_v, um_v, Gp_v;
     std::vector<double> e_q(n_q), ep_q(n_q), dg_q(n_q), dm_q(n_q), ep_old_q(n_q);
     std::vector<Tensor<1, dim>> ug_q(n_q), um_q(n_q), gp_q(n_q), Gp_q(n_q);
     // The flux of the constraint is eps_g u_g + eps_m u_m + K (G p - grad p)
@@ -521,24 +557,49 @@ namespace flotsam::continuum
     // the constraint to grad p, and their difference, of order h^2 grad^3 p,
     // removes the checkerboard modes of equal-order pressure (a projection
     // stabilisation in the spirit of Rhie & Chow 1983 and Codina 2000).
-    const Vector nodal_grad_p = nodal_gradient(p);
+    const Vector  nodal_grad_p = nodal_gradient(p);
+    const double *p_l = local_values(p), *e_l = local_values(eps_m),
+                 *ep_l = local_values(sources.eps_p),
+                 *ep_old_l = local_values(sources.eps_p_old),
+                 *dg_l = local_values(correction_gas),
+                 *dm_l = local_values(correction_medium), *u_l = local_values(u),
+                 *Gp_l = local_values(nodal_grad_p);
 
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fv_s.reinit(cell);
           cell->get_dof_indices(dofs_s);
+          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
           for (unsigned int v = 0; v < n_s; ++v)
-            node_dofs[v] = &node_velocity_dofs[relevant_s.index_within_set(dofs_s[v])];
-          fv_s.get_function_gradients(p, gp_q);
-          interpolate(nodal_grad_p, 0, Gp_q);
-          fv_s.get_function_values(eps_m, e_q);
-          fv_s.get_function_values(sources.eps_p, ep_q);
-          fv_s.get_function_values(sources.eps_p_old, ep_old_q);
-          fv_s.get_function_values(correction_gas, dg_q);
-          fv_s.get_function_values(correction_medium, dm_q);
-          interpolate(u, 0, ug_q);
-          interpolate(u, dim, um_q);
+            {
+              const unsigned int k = lid[v];
+              p_v[v]      = p_l[k];
+              e_v[v]      = e_l[k];
+              ep_v[v]     = ep_l[k];
+              ep_old_v[v] = ep_old_l[k];
+              dg_v[v]     = dg_l[k];
+              dm_v[v]     = dm_l[k];
+              const auto &vl = node_velocity_lids[k];
+              for (unsigned int a = 0; a < dim; ++a)
+                {
+                  ug_v[v][a] = u_l[vl[a]];
+                  um_v[v][a] = u_l[vl[dim + a]];
+                  Gp_v[v][a] = Gp_l[vl[a]];
+                }
+            }
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              e_q[q]      = value_at(fv_s, e_v, q);
+              ep_q[q]     = value_at(fv_s, ep_v, q);
+              ep_old_q[q] = value_at(fv_s, ep_old_v, q);
+              dg_q[q]     = value_at(fv_s, dg_v, q);
+              dm_q[q]     = value_at(fv_s, dm_v, q);
+              ug_q[q]     = value_at(fv_s, ug_v, q);
+              um_q[q]     = value_at(fv_s, um_v, q);
+              Gp_q[q]     = value_at(fv_s, Gp_v, q);
+              gp_q[q]     = gradient_at(fv_s, p_v, q);
+            }
           cell_rhs = 0.;
           for (unsigned int q = 0; q < n_q; ++q)
             {
@@ -615,6 +676,8 @@ namespace flotsam::continuum
     std::vector<types::global_dof_index> dofs_v(n_v);
     std::vector<Tensor<1, dim>>          gf_q(n_q);
     dealii::Vector<double>               local(n_v);
+    std::array<double, 1u << dim>        f_v;
+    const double                        *f_l = local_values(f);
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -622,7 +685,11 @@ namespace flotsam::continuum
             &tria, cell->level(), cell->index(), &dof_velocity);
           fv_s.reinit(cell);
           vcell->get_dof_indices(dofs_v);
-          fv_s.get_function_gradients(f, gf_q);
+          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
+          for (unsigned int v = 0; v < f_v.size(); ++v)
+            f_v[v] = f_l[lid[v]];
+          for (unsigned int q = 0; q < n_q; ++q)
+            gf_q[q] = gradient_at(fv_s, f_v, q);
           local = 0.;
           for (unsigned int i = 0; i < n_v; ++i)
             {
@@ -706,6 +773,9 @@ namespace flotsam::continuum
     dealii::Vector<double> stiffness(n_s), eps_local(n_s);
     std::vector<Tensor<1, dim>> u_node(n_s);
     std::vector<double> e_q(n_q);
+    std::array<double, 1u << dim> e_v;
+    const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
+                 *a_mm_l = local_values(medium_diagonal), *u_l = local_values(u);
     const double eps_g_star = prm.packed_void_fraction();
     // Largest compaction stiffness (dP*/d eps)/a_mm, in h^2/dt.
     constexpr double compaction_stiffness_cap = 1e3;
@@ -713,29 +783,30 @@ namespace flotsam::continuum
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const typename DoFHandler<dim>::active_cell_iterator vcell(
-            &tria, cell->level(), cell->index(), &dof_velocity);
           fv_s.reinit(cell);
           cell->get_dof_indices(dofs_s);
-          fv_s.get_function_values(eps_m, e_q);
           cell_matrix = 0.;
           compaction  = 0.;
           cell_rhs    = 0.;
           const double stiffness_cap =
             compaction_stiffness_cap * cell->diameter() * cell->diameter() / dt;
+          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
           for (unsigned int j = 0; j < n_s; ++j)
             {
-              const auto d = dofs_s[j];
+              const unsigned int k = lid[j];
               stiffness[j] = std::min(
-                closures::frictional_pressure_derivative(
-                  1. - eps_m(d) - sources.eps_p(d), eps_g_star) /
-                  medium_diagonal(d),
+                closures::frictional_pressure_derivative(1. - e_l[k] - ep_l[k],
+                                                         eps_g_star) /
+                  a_mm_l[k],
                 stiffness_cap);
-              eps_local[j] = eps_m(d);
-              const auto &vd = node_velocity_dofs[relevant_s.index_within_set(d)];
+              eps_local[j] = e_l[k];
+              e_v[j]       = e_l[k];
+              const auto &vl = node_velocity_lids[k];
               for (unsigned int a = 0; a < dim; ++a)
-                u_node[j][a] = u(vd[dim + a]);
+                u_node[j][a] = u_l[vl[dim + a]];
             }
+          for (unsigned int q = 0; q < n_q; ++q)
+            e_q[q] = value_at(fv_s, e_v, q);
           for (unsigned int q = 0; q < n_q; ++q)
             {
               const double em  = std::max(e_q[q], 0.);
