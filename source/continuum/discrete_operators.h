@@ -48,8 +48,8 @@ namespace flotsam::continuum::internal
     // A diverging outer iteration shows up here first; it is a rejected
     // step, not a breakdown inside GMRES (which asserts in debug mode).
     const double b_norm = b.l2_norm();
-    if (!std::isfinite(b_norm) || !std::isfinite(matrix.frobenius_norm()))
-      throw std::runtime_error("the system is not finite (diverging iteration)");
+    if (!std::isfinite(b_norm))
+      throw std::runtime_error("the right side is not finite (diverging iteration)");
     dealii::SolverControl control(1000, std::max(tolerance * b_norm, 1e-300));
     dealii::SolverGMRES<Vector> solver(
       control,
