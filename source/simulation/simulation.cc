@@ -142,7 +142,16 @@ namespace flotsam
     double dt = prm.control.maximum_time_step;
     if (continuum)
       dt = std::min({dt, proposed_dt, continuum->stable_time_step(prm.control.cfl)});
-    return std::min(dt, next_event - time);
+    // Land on the event in one step if it is within reach, in two equal ones
+    // if it is within two: a step of what is left over can be many orders
+    // shorter than the others, and the pressure of a step of 1e-7 s (the
+    // constraint's coefficients scale with it) is far off; one such landing
+    // put a 44 % dip into a pressure-drop time series.
+    // (The DEM lands its own sub-steps, so DEM-only runs keep plain landing.)
+    const double gap = next_event - time;
+    if (gap <= dt || !continuum)
+      return std::min(gap, dt);
+    return gap < 2. * dt ? 0.5 * gap : dt;
   }
 
   // NUMERICS.md steps 3-7; a rejected step is retried with half the step.
