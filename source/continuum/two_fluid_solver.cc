@@ -212,12 +212,23 @@ namespace flotsam::continuum
     DoFTools::make_hanging_node_constraints(dof_velocity, constraints_v);
     if (manufactured)
       {
-        for (const auto id : {boundary_id::wall, boundary_id::inlet, boundary_id::outlet})
+        for (const auto id : {boundary_id::inlet, boundary_id::outlet})
           VectorTools::interpolate_boundary_values(mapping, dof_velocity, id,
                                                    *manufactured->velocity,
                                                    constraints_v);
-        constraints_v.close();
-        return;
+        std::vector<bool> at_walls(n_velocity_components, true);
+        if (manufactured->medium_walls_follow_wall_model)
+          std::fill(at_walls.begin() + dim, at_walls.end(), false);
+        VectorTools::interpolate_boundary_values(mapping, dof_velocity, boundary_id::wall,
+                                                 *manufactured->velocity, constraints_v,
+                                                 ComponentMask(at_walls));
+        if (!manufactured->medium_walls_follow_wall_model)
+          {
+            constraints_v.close();
+            return;
+          }
+        // The loop below then constrains only the medium at the walls: every
+        // other boundary dof already is.
       }
 
     const double tol = 1e-9 * geometry.height;

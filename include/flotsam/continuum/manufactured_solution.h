@@ -8,7 +8,8 @@
 namespace flotsam::continuum
 {
   // A steady manufactured solution for verification (VERIFICATION.md,
-  // "MMS"): the solver imposes its velocities on every boundary, starts
+  // "MMS"): the solver imposes its velocities on every boundary (the medium
+  // at the side walls excepted if medium_walls_follow_wall_model), starts
   // from its pressure and medium fraction, and adds its sources to the
   // equations, so that the discrete steady state approximates it. Each
   // source is the residual of the continuous equation at the exact fields,
@@ -27,6 +28,11 @@ namespace flotsam::continuum
     std::shared_ptr<const dealii::Function<dim>> momentum_source;
     // Added to the right side of the mixture volume constraint (M6) [1/s].
     std::shared_ptr<const dealii::Function<dim>> volume_source;
+    // If set, the medium at the side walls obeys the solver's wall model
+    // (zero normal velocity; the tangential one free, fixed or
+    // Johnson-Jackson) instead of the manufactured velocity, so that a wall
+    // condition can be verified against its analytic consequence.
+    bool medium_walls_follow_wall_model = false;
   };
 } // namespace flotsam::continuum
 
