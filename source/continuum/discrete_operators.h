@@ -7,6 +7,7 @@
 
 #include <deal.II/fe/fe_values.h>
 
+#include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -17,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace flotsam::continuum::internal
 {
@@ -36,6 +38,76 @@ namespace flotsam::continuum::internal
           a(w, w) += d;
         }
   }
+
+  // A vector summed cell by cell in the local storage order of the ghosted
+  // layout (the positions of cell_scalar_lids and node_velocity_lids) and
+  // added to its owned vector in one pass: distribute_local_to_global into
+  // an Epetra vector searches the map for every entry, which took about a
+  // tenth of a bed run.
+  class LocalSum
+  {
+  public:
+    explicit LocalSum(const dealii::IndexSet &relevant)
+      : relevant(relevant)
+      , values(relevant.n_elements(), 0.)
+    {}
+
+    double &
+    operator[](const unsigned int k)
+    {
+      return values[k];
+    }
+
+    // target += the sum, each constrained entry moved to the dofs it
+    // depends on (hanging nodes) or dropped (prescribed values), as
+    // AffineConstraints::distribute_local_to_global does. Collective: it
+    // compresses target.
+    void
+    add_to(dealii::TrilinosWrappers::MPI::Vector   &target,
+           const dealii::AffineConstraints<double> &constraints)
+    {
+      std::vector<dealii::types::global_dof_index> ghost_index;
+      std::vector<double>                          ghost_value;
+      for (const auto &line : constraints.get_lines())
+        {
+          if (!relevant.is_element(line.index))
+            continue;
+          double &v = values[relevant.index_within_set(line.index)];
+          for (const auto &[j, w] : line.entries)
+            if (relevant.is_element(j))
+              values[relevant.index_within_set(j)] += w * v;
+            else
+              {
+                ghost_index.push_back(j);
+                ghost_value.push_back(w * v);
+              }
+          v = 0.;
+        }
+      const dealii::IndexSet &owned = target.locally_owned_elements();
+      double                 *own   = target.trilinos_vector()[0];
+      unsigned int            k     = 0;
+      for (const auto g : relevant)
+        {
+          if (values[k] != 0.)
+            {
+              if (owned.is_element(g))
+                own[owned.index_within_set(g)] += values[k];
+              else
+                {
+                  ghost_index.push_back(g);
+                  ghost_value.push_back(values[k]);
+                }
+            }
+          ++k;
+        }
+      target.add(ghost_index, ghost_value);
+      target.compress(dealii::VectorOperation::add);
+    }
+
+  private:
+    const dealii::IndexSet &relevant;
+    std::vector<double>     values;
+  };
 
   inline unsigned int
   solve_gmres(const dealii::TrilinosWrappers::SparseMatrix     &matrix,

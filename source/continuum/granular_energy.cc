@@ -47,6 +47,7 @@ namespace flotsam::continuum
     Vector lumped_diagonal, lumped_rhs;
     for (Vector *v : {&lumped_diagonal, &lumped_rhs})
       v->reinit(owned_s, relevant_s, comm, /*vector_writable=*/true);
+    internal::LocalSum diagonal_sum(relevant_s), rhs_sum(relevant_s);
 
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
@@ -175,12 +176,15 @@ namespace flotsam::continuum
                 }
           internal::add_graph_viscosity(cell_matrix);
           constraints_s.distribute_local_to_global(cell_matrix, dofs_s, matrix_t);
-          constraints_s.distribute_local_to_global(l_diag, dofs_s, lumped_diagonal);
-          constraints_s.distribute_local_to_global(l_rhs, dofs_s, lumped_rhs);
+          for (unsigned int i = 0; i < n_s; ++i)
+            {
+              diagonal_sum[lid[i]] += l_diag[i];
+              rhs_sum[lid[i]] += l_rhs[i];
+            }
         }
     matrix_t.compress(VectorOperation::add);
-    lumped_diagonal.compress(VectorOperation::add);
-    lumped_rhs.compress(VectorOperation::add);
+    diagonal_sum.add_to(lumped_diagonal, constraints_s);
+    rhs_sum.add_to(lumped_rhs, constraints_s);
 
     // The lumped terms go in after the hanging-node condensation, as in
     // the eps_m transport, so that the M-matrix property survives it.

@@ -27,6 +27,7 @@ namespace flotsam::continuum
   using internal::add_graph_viscosity;
   using internal::gradient_at;
   using internal::kinetic_theory_dilute_limit;
+  using internal::LocalSum;
   using internal::solve_gmres;
   using internal::value_at;
 
@@ -90,6 +91,8 @@ namespace flotsam::continuum
     Vector vol, a_g, a_m, drag, th, pk;
     for (Vector *v : {&vol, &a_g, &a_m, &drag, &th, &pk})
       v->reinit(owned_s, relevant_s, comm, /*vector_writable=*/true);
+    LocalSum sum_vol(relevant_s), sum_ag(relevant_s), sum_am(relevant_s),
+      sum_drag(relevant_s), sum_th(relevant_s), sum_pk(relevant_s);
 
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
@@ -279,17 +282,24 @@ namespace flotsam::continuum
             add_johnson_jackson_friction(cell, local_dof, cell_matrix);
           constraints_v.distribute_local_to_global(cell_matrix, cell_rhs, dofs_v,
                                                    matrix_v, rhs);
-          constraints_s.distribute_local_to_global(l_vol, dofs_s, vol);
-          constraints_s.distribute_local_to_global(l_ag, dofs_s, a_g);
-          constraints_s.distribute_local_to_global(l_am, dofs_s, a_m);
-          constraints_s.distribute_local_to_global(l_drag, dofs_s, drag);
-          constraints_s.distribute_local_to_global(l_th, dofs_s, th);
-          constraints_s.distribute_local_to_global(l_pk, dofs_s, pk);
+          for (unsigned int v = 0; v < n_s; ++v)
+            {
+              sum_vol[lid[v]] += l_vol[v];
+              sum_ag[lid[v]] += l_ag[v];
+              sum_am[lid[v]] += l_am[v];
+              sum_drag[lid[v]] += l_drag[v];
+              sum_th[lid[v]] += l_th[v];
+              sum_pk[lid[v]] += l_pk[v];
+            }
         }
     matrix_v.compress(VectorOperation::add);
     rhs.compress(VectorOperation::add);
-    for (Vector *v : {&vol, &a_g, &a_m, &drag, &th, &pk})
-      v->compress(VectorOperation::add);
+    sum_vol.add_to(vol, constraints_s);
+    sum_ag.add_to(a_g, constraints_s);
+    sum_am.add_to(a_m, constraints_s);
+    sum_drag.add_to(drag, constraints_s);
+    sum_th.add_to(th, constraints_s);
+    sum_pk.add_to(pk, constraints_s);
 
     // Nodal values per unit volume (hanging nodes interpolated).
     Vector n_ag(owned_s, comm), n_am(owned_s, comm), n_beta(owned_s, comm),
@@ -370,13 +380,13 @@ namespace flotsam::continuum
   {
     TimerOutput::Scope t(timer, "continuum: momentum");
     Vector rhs(momentum_rhs_fixed);
+    LocalSum rhs_sum(relevant_v);
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
     const unsigned int n_v = fe_velocity.n_dofs_per_cell();
     const unsigned int n_q = quad.size();
     dealii::Vector<double>               cell_rhs(n_v);
-    std::vector<types::global_dof_index> dofs_v(n_v);
     std::vector<double>                  e_q(n_q), ep_q(n_q);
     std::vector<Tensor<1, dim>>          gp_q(n_q), gpm_q(n_q);
     dealii::Vector<double>               f_q(n_velocity_components);
@@ -387,10 +397,7 @@ namespace flotsam::continuum
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const typename DoFHandler<dim>::active_cell_iterator vcell(
-            &tria, cell->level(), cell->index(), &dof_velocity);
           fv_s.reinit(cell);
-          vcell->get_dof_indices(dofs_v);
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
           for (unsigned int v = 0; v < e_v.size(); ++v)
             {
@@ -428,9 +435,13 @@ namespace flotsam::continuum
                            f_q(c));
                 }
             }
-          constraints_v.distribute_local_to_global(cell_rhs, dofs_v, rhs);
+          for (unsigned int i = 0; i < n_v; ++i)
+            {
+              const auto [c, v] = fe_velocity.system_to_component_index(i);
+              rhs_sum[node_velocity_lids[lid[v]][c]] += cell_rhs(i);
+            }
         }
-    rhs.compress(VectorOperation::add);
+    rhs_sum.add_to(rhs, constraints_v);
 
     Vector solution(owned_v, comm);
     solution = u;
@@ -536,6 +547,7 @@ namespace flotsam::continuum
   {
     TimerOutput::Scope t(timer, "continuum: pressure");
     Vector rhs(owned_s, comm);
+    LocalSum rhs_sum(relevant_s);
     const QGauss<dim>     quad(2);
     const QGauss<dim - 1> face_quad(2);
     FEValues<dim>         fv_s(mapping, fe_scalar, quad,
@@ -546,7 +558,6 @@ namespace flotsam::continuum
     dealii::Vector<double> u_exact(n_velocity_components);
     const unsigned int n_s = fe_scalar.n_dofs_per_cell(), n_q = quad.size();
     dealii::Vector<double> cell_rhs(n_s);
-    std::vector<types::global_dof_index> dofs_s(n_s);
     constexpr unsigned int n_nodes = 1u << dim;
     std::array<double, n_nodes> p_v, e_v, ep_v, ep_old_v, dg_v, dm_v;
     std::array<Tensor<1, dim>, n_nodes> ug_v, um_v, Gp_v;
@@ -569,7 +580,6 @@ namespace flotsam::continuum
       if (cell->is_locally_owned())
         {
           fv_s.reinit(cell);
-          cell->get_dof_indices(dofs_s);
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
           for (unsigned int v = 0; v < n_s; ++v)
             {
@@ -645,9 +655,10 @@ namespace flotsam::continuum
                       cell_rhs(i) += inflow * ffv.shape_value(i, q) * ffv.JxW(q);
                   }
               }
-          constraints_p.distribute_local_to_global(cell_rhs, dofs_s, rhs);
+          for (unsigned int i = 0; i < n_s; ++i)
+            rhs_sum[lid[i]] += cell_rhs(i);
         }
-    rhs.compress(VectorOperation::add);
+    rhs_sum.add_to(rhs, constraints_p);
 
     Vector        solution(owned_s, comm);
     SolverControl control(1000, std::max(prm.linear_tolerance * rhs.l2_norm(), 1e-300));
@@ -669,11 +680,11 @@ namespace flotsam::continuum
   {
     Vector grad;
     grad.reinit(owned_v, relevant_v, comm, /*vector_writable=*/true);
+    LocalSum grad_sum(relevant_v);
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
     const unsigned int n_v = fe_velocity.n_dofs_per_cell(), n_q = quad.size();
-    std::vector<types::global_dof_index> dofs_v(n_v);
     std::vector<Tensor<1, dim>>          gf_q(n_q);
     dealii::Vector<double>               local(n_v);
     std::array<double, 1u << dim>        f_v;
@@ -681,10 +692,7 @@ namespace flotsam::continuum
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const typename DoFHandler<dim>::active_cell_iterator vcell(
-            &tria, cell->level(), cell->index(), &dof_velocity);
           fv_s.reinit(cell);
-          vcell->get_dof_indices(dofs_v);
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
           for (unsigned int v = 0; v < f_v.size(); ++v)
             f_v[v] = f_l[lid[v]];
@@ -700,9 +708,14 @@ namespace flotsam::continuum
                 local(i) += fv_s.shape_value(ci.second, q) * gf_q[q][ci.first] *
                             fv_s.JxW(q);
             }
-          constraints_vh.distribute_local_to_global(local, dofs_v, grad);
+          for (unsigned int i = 0; i < n_v; ++i)
+            {
+              const auto [c, v] = fe_velocity.system_to_component_index(i);
+              if (c < dim)
+                grad_sum[node_velocity_lids[lid[v]][c]] += local(i);
+            }
         }
-    grad.compress(VectorOperation::add);
+    grad_sum.add_to(grad, constraints_vh);
 
     Vector nodal(owned_v, comm);
     for (const auto i : owned_s)
@@ -762,6 +775,7 @@ namespace flotsam::continuum
     // reach it), so the medium mass is conserved to the solver tolerance.
     matrix_e = 0.;
     Vector rhs(owned_s, comm);
+    LocalSum rhs_sum(relevant_s);
     const QGauss<dim>     quad(2);
     FEValues<dim>         fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
@@ -830,11 +844,14 @@ namespace flotsam::continuum
           add_graph_viscosity(compaction);
           cell_matrix.add(1., compaction);
           compaction.vmult_add(cell_rhs, eps_local);
-          constraints_s.distribute_local_to_global(cell_matrix, cell_rhs, dofs_s,
-                                                   matrix_e, rhs);
+          // (constraints_s has no inhomogeneities: the matrix and the right
+          // side can be condensed apart)
+          constraints_s.distribute_local_to_global(cell_matrix, dofs_s, matrix_e);
+          for (unsigned int i = 0; i < n_s; ++i)
+            rhs_sum[lid[i]] += cell_rhs(i);
         }
     matrix_e.compress(VectorOperation::add);
-    rhs.compress(VectorOperation::add);
+    rhs_sum.add_to(rhs, constraints_s);
     // The lumped mass goes in after the hanging-node condensation: condensed
     // per cell it would couple the two parents of a hanging node with a
     // positive entry and break the M-matrix property.
