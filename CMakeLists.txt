@@ -10,6 +10,7 @@ file(GLOB_RECURSE FLOTSAM_LIBRARY_SOURCES
   ${CMAKE_SOURCE_DIR}/source/core/*.cc
   ${CMAKE_SOURCE_DIR}/source/dem/*.cc
   ${CMAKE_SOURCE_DIR}/source/continuum/*.cc
+  ${CMAKE_SOURCE_DIR}/source/coupling/*.cc
   ${CMAKE_SOURCE_DIR}/source/io/*.cc
   ${CMAKE_SOURCE_DIR}/source/diagnostics/*.cc
   ${CMAKE_SOURCE_DIR}/source/simulation/*.cc

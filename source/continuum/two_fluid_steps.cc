@@ -276,7 +276,10 @@ namespace flotsam::continuum
               const unsigned int k_v = node_velocity_lids[lid[v]][comp[i]];
               cell_matrix(i, i) += inertia + l_drag[v] + particle_coefficient;
               cell_matrix(i, local_dof[v][(comp[i] + dim) % (2 * dim)]) -= l_drag[v];
-              cell_rhs(i) += inertia * u_old_l[k_v] + f_l[k_v] * l_vol[v];
+              // The particle drag is f at u_old plus the implicit change
+              // (ParticleSources).
+              cell_rhs(i) += (inertia + particle_coefficient) * u_old_l[k_v] +
+                             f_l[k_v] * l_vol[v];
             }
           if (johnson_jackson && cell->at_boundary())
             add_johnson_jackson_friction(cell, local_dof, cell_matrix);

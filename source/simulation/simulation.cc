@@ -67,6 +67,25 @@ namespace flotsam
           tria, mapping, prm.fluid, prm.geometry,
           prm.control.template gravity<dim>(), timer);
         continuum->setup();
+        if (prm.coupling.enabled && dem->n_particles() > 0)
+          {
+            coupling = std::make_unique<coupling::ParticleFluidCoupling<dim>>(
+              prm.coupling, prm.fluid, prm.particles, *continuum);
+            coupling->reinit();
+            dem->set_fluid_force_model(coupling.get());
+            // The particles are there from the start: no displacement
+            // source in the first step.
+            std::vector<double> mass;
+            for (const unsigned int c : dem->density_classes())
+              mass.push_back(dem->particle_mass(c));
+            auto &sources = continuum->particle_sources();
+            coupling->deposit_volume(dem::ParticleState<dim>{dem->positions(),
+                                                             dem->velocities(), mass,
+                                                             dem->density_classes(),
+                                                             dem->ids()},
+                                     dem->n_local(), sources);
+            sources.eps_p_old = sources.eps_p;
+          }
       }
     proposed_dt = prm.control.initial_time_step;
 
@@ -142,6 +161,17 @@ namespace flotsam
     double dt = prm.control.maximum_time_step;
     if (continuum)
       dt = std::min({dt, proposed_dt, continuum->stable_time_step(prm.control.cfl)});
+    if (coupling)
+      {
+        // The fields are frozen over the sub-cycle: no particle may move
+        // more than a fraction of a cell in it.
+        double speed = 0.;
+        for (unsigned int i = 0; i < dem->n_local(); ++i)
+          speed = std::max(speed, dem->velocities()[i].norm());
+        speed = Utilities::MPI::max(speed, comm);
+        if (speed > 0.)
+          dt = std::min(dt, prm.coupling.particle_courant * coupling->smallest_cell() / speed);
+      }
     // Land on the event in one step if it is within reach, in two equal ones
     // if it is within two: a step of what is left over can be many orders
     // shorter than the others, and the pressure of a step of 1e-7 s (the
@@ -203,12 +233,33 @@ namespace flotsam
       }
   }
 
+  // NUMERICS.md step 1, with the fields of the continuum step just taken
+  // (the continuum goes first, so that a rejected continuum step never has
+  // to undo a sub-cycle).
   template <int dim>
   void
   Simulation<dim>::advance_particles(const double t_end)
   {
     TimerOutput::Scope t(timer, "DEM");
+    if (coupling)
+      {
+        coupling->begin_sub_cycle();
+        dem->fluid_fields_changed();
+      }
     dem->advance_to(t_end);
+  }
+
+  // NUMERICS.md step 2: the sub-cycle's averaged particle volume and drag
+  // for the next continuum step.
+  template <int dim>
+  void
+  Simulation<dim>::deposit_particle_sources()
+  {
+    if (!coupling)
+      return;
+    TimerOutput::Scope t(timer, "coupling");
+    coupling->end_sub_cycle();
+    coupling->deposit(continuum->particle_sources());
   }
 
   template <int dim>
@@ -219,6 +270,15 @@ namespace flotsam
       return;
     TimerOutput::Scope t(timer, "mesh adaptation");
     adapt_mesh(tria, *dem, continuum.get(), prm.adaptation);
+    if (coupling)
+      {
+        // The sources of the last sub-cycle onto the new mesh; the volume
+        // fraction of the particles did not change over the adaptation.
+        coupling->reinit();
+        auto &sources = continuum->particle_sources();
+        coupling->deposit(sources);
+        sources.eps_p_old = sources.eps_p;
+      }
   }
 
   template <int dim>
@@ -334,9 +394,8 @@ namespace flotsam
     while (time < prm.control.end_time * (1. - 1e-12))
       {
         last_dt = advance_continuum(next_time_step());
-        // NUMERICS.md step 1; the fields do not act on the particles until
-        // the coupling lands, so the order does not matter yet.
         advance_particles(time + last_dt);
+        deposit_particle_sources();
         time += last_dt;
         ++step_number;
         adapt_mesh_if_due();

@@ -134,13 +134,18 @@ namespace flotsam::continuum
     double
     reinit_after_mesh_change();
 
-    // Nodal values, as from a lumped L2 projection of the kernel sums.
+    // Nodal values of the particles' kernel sums (coupling). The drag of
+    // the particles on phase k is drag_force + A_k (u_k^n - u_k) with A_k its
+    // drag coefficient: drag_force is the force at the velocities of t^n,
+    // -sum K V D (u_k(x_i) - v_i), and A_k makes its change over the step
+    // implicit. So at u = u^n the continua receive exactly minus the drag
+    // the particles felt.
     struct ParticleSources
     {
       Vector eps_p, eps_p_old;      // scalar layout [-]
-      Vector drag_coefficient_gas;  // scalar layout, sum K V D [kg/(m^3 s)]
+      Vector drag_coefficient_gas;  // scalar layout, A = sum K V D [kg/(m^3 s)]
       Vector drag_coefficient_medium;
-      Vector drag_force;            // velocity layout, sum K V D v [N/m^3]
+      Vector drag_force;            // velocity layout [N/m^3]
     };
     ParticleSources &
     particle_sources();

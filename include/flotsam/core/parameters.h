@@ -5,6 +5,7 @@
 
 #include <flotsam/continuum/two_fluid_parameters.h>
 #include <flotsam/core/bed_geometry.h>
+#include <flotsam/coupling/coupling_parameters.h>
 #include <flotsam/core/simulation_control.h>
 #include <flotsam/dem/dem_parameters.h>
 #include <flotsam/diagnostics/bed_diagnostics.h>
@@ -23,6 +24,7 @@ namespace flotsam
     dem::DEMParameters            particles;
     MeshAdaptationParameters      adaptation;
     diagnostics::LayerParameters  layers;
+    coupling::CouplingParameters  coupling;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

@@ -114,6 +114,15 @@ namespace flotsam::dem
 
     void
     set_fluid_force_model(FluidForceModel<dim> *model);
+    // The fields behind the fluid forces changed (the continuum advanced):
+    // the next sub-cycle starts with a fresh evaluation. (Its first half
+    // kick still carries the explicit part of the last evaluation, which the
+    // force array holds through re-sorts.)
+    void
+    fluid_fields_changed()
+    {
+      fluid_forces_stale = true;
+    }
 
     // Advance from time() to t_end in equal sub-steps of at most
     // time_step().

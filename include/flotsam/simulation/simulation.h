@@ -10,6 +10,7 @@
 
 #include <flotsam/continuum/two_fluid_solver.h>
 #include <flotsam/core/parameters.h>
+#include <flotsam/coupling/particle_fluid_coupling.h>
 #include <flotsam/diagnostics/bed_diagnostics.h>
 #include <flotsam/dem/dem_solver.h>
 #include <flotsam/io/csv_writer.h>
@@ -45,6 +46,8 @@ namespace flotsam
     void
     advance_particles(double t_end);
     void
+    deposit_particle_sources();
+    void
     adapt_mesh_if_due();
     void
     write_diagnostics();
@@ -63,6 +66,7 @@ namespace flotsam
     dealii::MappingQ<dim>                          mapping;
     std::unique_ptr<dem::DEMSolver<dim>>           dem;
     std::unique_ptr<continuum::TwoFluidSolver<dim>> continuum;
+    std::unique_ptr<coupling::ParticleFluidCoupling<dim>> coupling;
     std::unique_ptr<io::CSVWriter>                 timeseries, step_log;
     std::unique_ptr<io::SnapshotWriter<dim>>       snapshots;
     std::unique_ptr<diagnostics::LayerStatistics<dim>> layers;

@@ -1,0 +1,30 @@
+#ifndef flotsam_coupling_coupling_parameters_h
+#define flotsam_coupling_coupling_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <flotsam/closures/drag.h>
+
+namespace flotsam::coupling
+{
+  // The 'coupling' section (CASES.md): the DEM particles and the continua
+  // exchange drag and volume (MODEL.md section 5).
+  struct CouplingParameters
+  {
+    bool enabled = true;
+    // Support radius of the deposition kernel, in particle diameters [-].
+    double kernel_radius = 2.5;
+    // e_mp, C_f and C1 of the medium-particle drag (M13).
+    closures::SolidSolidDragParameters medium_particle;
+    // A particle moves at most this fraction of the smallest cell per
+    // continuum step [-].
+    double particle_courant = 0.25;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+  };
+} // namespace flotsam::coupling
+
+#endif

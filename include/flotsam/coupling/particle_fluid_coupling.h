@@ -1,0 +1,222 @@
+#ifndef flotsam_coupling_particle_fluid_coupling_h
+#define flotsam_coupling_particle_fluid_coupling_h
+
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <flotsam/continuum/two_fluid_parameters.h>
+#include <flotsam/continuum/two_fluid_solver.h>
+#include <flotsam/coupling/coupling_parameters.h>
+#include <flotsam/dem/dem_parameters.h>
+#include <flotsam/dem/dem_solver.h>
+
+#include <array>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+namespace dealii
+{
+  template <typename number>
+  class AffineConstraints;
+  namespace GridTools
+  {
+    template <int dim, int spacedim>
+    class Cache;
+  }
+} // namespace dealii
+
+namespace flotsam::coupling
+{
+  using dealii::Point;
+  using dealii::Tensor;
+
+  // The forces of the continua on one particle, averaged over the last DEM
+  // sub-cycle [N] (MODEL.md section 5): gas drag and medium drag (the
+  // parts of M12 and M13 proportional to the slip) and the pressure force
+  // -V grad p.
+  template <int dim>
+  struct ParticleFluidForces
+  {
+    unsigned int   density_class = 0;
+    Tensor<1, dim> gas_drag, medium_drag, pressure;
+  };
+
+  // The bridge between the DEM and the continua (ARCHITECTURE.md): the
+  // fields at each particle (evaluated from the nodal values of its cell,
+  // cached until it leaves the cell or the continuum advances) give the DEM
+  // its fluid forces every sub-step, and the particles' volume and drag,
+  // averaged over the sub-cycle, go back onto the mesh nodes through a
+  // kernel normalised on the mesh (M14-M16).
+  //
+  // The sources are nodal, as the continuum's lumped drag and volume terms
+  // are: the kernel weights K_j of a particle satisfy sum_j m_j K_j = 1
+  // over the nodes j within its radius (m_j the lumped volume, per unit
+  // depth in 2D), so the deposited volume and momentum equal the particles'
+  // exactly, next to walls and across MPI ranks as well (each particle is
+  // deposited by the rank that owns it, onto nodes of any rank). Cells must
+  // be axis-aligned boxes (the bed mesh and its refinements are).
+  template <int dim>
+  class ParticleFluidCoupling : public dem::FluidForceModel<dim>
+  {
+  public:
+    ParticleFluidCoupling(const CouplingParameters              &parameters,
+                          const continuum::TwoFluidParameters   &fluid,
+                          const dem::DEMParameters              &particles,
+                          const continuum::TwoFluidSolver<dim>  &continuum);
+    ~ParticleFluidCoupling() override;
+
+    // The node table and the lumped volumes of the current mesh; after
+    // every mesh change (it drops the cached cells).
+    void
+    reinit();
+
+    // A DEM sub-cycle starts with the current continuum fields: the cached
+    // field values are refreshed and the averages restart.
+    void
+    begin_sub_cycle();
+
+    // DEM callback: the fluid forces on the local particles for their
+    // current state, in the semi-implicit form of dem::FluidForces; each
+    // call is one sample of the sub-cycle averages.
+    void
+    evaluate(const dem::ParticleState<dim> &state,
+             dem::FluidForces<dim>         &forces) override;
+
+    // The sub-cycle is over: its averages become the particle forces and
+    // the sources that deposit() spreads.
+    void
+    end_sub_cycle();
+
+    // The averages of the last sub-cycle onto the nodes (collective): eps_p,
+    // the implicit drag coefficients sum K V D / t and the drag force of the
+    // particles on each continuum at the fields of the sub-cycle,
+    // -sum K V D (u(x_i) - v_i) / t (t the slab thickness in 2D, 1 in 3D).
+    void
+    deposit(typename continuum::TwoFluidSolver<dim>::ParticleSources &sources) const;
+    // The volume only of the first n_local particles of state, at their
+    // current positions (no drag): for the start of a run, before any
+    // sub-cycle.
+    void
+    deposit_volume(const dem::ParticleState<dim>                            &state,
+                   unsigned int                                              n_local,
+                   typename continuum::TwoFluidSolver<dim>::ParticleSources &sources);
+
+    // Per local particle (by id): the averaged forces of the last sub-cycle.
+    const std::unordered_map<unsigned long long, ParticleFluidForces<dim>> &
+    particle_forces() const
+    {
+      return forces_of_last_cycle;
+    }
+
+    // Sum over the local particles of the averaged drag of the last
+    // sub-cycle (gas + medium) [N] (collective).
+    Tensor<1, dim>
+    total_particle_drag() const;
+
+    double
+    kernel_radius() const
+    {
+      return radius;
+    }
+    // Smallest distance between two vertices of a cell of the mesh [m].
+    double
+    smallest_cell() const
+    {
+      return smallest_cell_size;
+    }
+
+  private:
+    static constexpr unsigned int n_vertices = 1u << dim;
+
+    // A particle's cell: its box and the nodal values the forces need.
+    struct CellCache
+    {
+      bool                                       valid = false;
+      Point<dim>                                 lower, upper;
+      std::array<double, n_vertices>             eps_m, eps_p, p;
+      std::array<Tensor<1, dim>, n_vertices>     u_g, u_m;
+      typename dealii::DoFHandler<dim>::active_cell_iterator cell;
+    };
+
+    // Sums over the samples of a sub-cycle.
+    struct Accumulator
+    {
+      unsigned int   n_samples     = 0;
+      unsigned int   density_class = 0;
+      Point<dim>     position;     // sum of x_i
+      double         coefficient_gas = 0., coefficient_medium = 0.; // sum V D
+      Tensor<1, dim> gas_drag, medium_drag, pressure; // sums of the forces on i
+    };
+
+    struct Record
+    {
+      CellCache   cache;
+      Accumulator sums;
+    };
+
+    // The fields at x; refreshes the cache if x left its cell. False if x is
+    // in no cell with field values on this rank.
+    struct Fields
+    {
+      double         eps_m, eps_p, eps_g;
+      Tensor<1, dim> u_g, u_m, grad_p;
+    };
+    bool
+    fields_at(const Point<dim> &x, CellCache &cache) const;
+    Fields
+    interpolate(const Point<dim> &x, const CellCache &cache) const;
+    void
+    load_cell(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+              CellCache                                                   &cache) const;
+
+    // Deposition: the nodes within the kernel radius of x and their weights
+    // K_j, normalised (sum m_j K_j = 1).
+    void
+    kernel_weights(const Point<dim>    &x,
+                   std::vector<unsigned int> &nodes,
+                   std::vector<double>       &weights) const;
+
+    const CouplingParameters             prm;
+    const continuum::TwoFluidParameters  fluid;
+    const dem::DEMParameters             particles;
+    const continuum::TwoFluidSolver<dim> &continuum;
+    const double                         particle_volume, radius, depth;
+    double                               smallest_cell_size = 0.;
+
+    // Every unconstrained scalar node of the mesh (all ranks): position,
+    // lumped volume, scalar dof and velocity dofs (gas, then medium).
+    struct Node
+    {
+      Point<dim>                                      position;
+      double                                          volume;
+      dealii::types::global_dof_index                 scalar_dof;
+      std::array<dealii::types::global_dof_index, 2 * dim> velocity_dofs;
+    };
+    std::vector<Node> nodes;
+    // Nodes bucketed on a grid of spacing 'radius' over the bed box.
+    std::vector<std::vector<unsigned int>> buckets;
+    std::array<unsigned int, dim>          n_buckets;
+    Point<dim>                             origin;
+    unsigned int
+    bucket_of(const std::array<int, dim> &b) const;
+
+    std::unordered_map<unsigned long long, Record> records;
+    // The averages of the last sub-cycle, per local particle.
+    struct Average
+    {
+      Point<dim>     position;
+      double         coefficient_gas, coefficient_medium; // V D [kg/s]
+      Tensor<1, dim> gas_drag, medium_drag;              // on the particle [N]
+    };
+    std::vector<Average> averages;
+    std::unordered_map<unsigned long long, ParticleFluidForces<dim>> forces_of_last_cycle;
+    std::unique_ptr<dealii::GridTools::Cache<dim, dim>> grid_cache;
+    // Hanging nodes of the scalar and velocity layouts.
+    std::unique_ptr<dealii::AffineConstraints<double>> hanging_s, hanging_v;
+  };
+} // namespace flotsam::coupling
+
+#endif

@@ -1,0 +1,523 @@
+// Field -> particle forces and particle -> field sources (MODEL.md section
+// 5, NUMERICS.md "Coupling details"; doc/theory/coupling.md).
+
+#include <deal.II/base/mpi.h>
+
+#include <deal.II/dofs/dof_accessor.h>
+
+#include <deal.II/fe/mapping_q.h>
+
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
+
+#include <deal.II/lac/affine_constraints.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <flotsam/closures/drag.h>
+#include <flotsam/closures/kinetic_theory.h>
+#include <flotsam/core/input_error.h>
+#include <flotsam/coupling/particle_fluid_coupling.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace flotsam::coupling
+{
+  using namespace dealii;
+
+  namespace
+  {
+    // Biweight kernel of the distance in units of the radius; normalised on
+    // the mesh by the caller.
+    double
+    kernel_shape(const double s)
+    {
+      return s < 1. ? (1. - s * s) * (1. - s * s) : 0.;
+    }
+  } // namespace
+
+  template <int dim>
+  ParticleFluidCoupling<dim>::ParticleFluidCoupling(
+    const CouplingParameters             &parameters,
+    const continuum::TwoFluidParameters  &fluid,
+    const dem::DEMParameters             &particles,
+    const continuum::TwoFluidSolver<dim> &continuum)
+    : prm(parameters)
+    , fluid(fluid)
+    , particles(particles)
+    , continuum(continuum)
+    , particle_volume(M_PI * std::pow(particles.diameter, 3) / 6.)
+    , radius(parameters.kernel_radius * particles.diameter)
+    , depth(dim == 2 ? particles.slab_thickness : 1.)
+  {}
+
+  template <int dim>
+  ParticleFluidCoupling<dim>::~ParticleFluidCoupling() = default;
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::reinit()
+  {
+    const auto &dof_s = continuum.scalar_dof_handler();
+    const auto &dof_v = continuum.velocity_dof_handler();
+    const auto &tria  = dof_s.get_triangulation();
+    const MPI_Comm comm = tria.get_communicator();
+    grid_cache = std::make_unique<GridTools::Cache<dim, dim>>(tria);
+    for (auto &r : records)
+      r.second.cache.valid = false;
+
+    // Lumped volumes m_j = int phi_j with the hanging nodes condensed, as
+    // the continuum's lumped terms are.
+    hanging_s = std::make_unique<AffineConstraints<double>>(
+      DoFTools::extract_locally_relevant_dofs(dof_s));
+    DoFTools::make_hanging_node_constraints(dof_s, *hanging_s);
+    hanging_s->close();
+    hanging_v = std::make_unique<AffineConstraints<double>>(
+      DoFTools::extract_locally_relevant_dofs(dof_v));
+    DoFTools::make_hanging_node_constraints(dof_v, *hanging_v);
+    hanging_v->close();
+    const auto &hanging = *hanging_s;
+    TrilinosWrappers::MPI::Vector volume(dof_s.locally_owned_dofs(), comm);
+    std::vector<types::global_dof_index> dofs(n_vertices);
+    Vector<double>                       local(n_vertices);
+    double largest_cell = 0., smallest = std::numeric_limits<double>::max();
+    for (const auto &cell : dof_s.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(dofs);
+          // Q1 on a box: int phi_v = |cell| / 2^dim for every vertex.
+          local = cell->measure() / n_vertices;
+          hanging.distribute_local_to_global(local, dofs, volume);
+          largest_cell = std::max(largest_cell, cell->diameter());
+          smallest     = std::min(smallest, cell->minimum_vertex_distance());
+        }
+    volume.compress(VectorOperation::add);
+    largest_cell       = Utilities::MPI::max(largest_cell, comm);
+    smallest_cell_size = Utilities::MPI::min(smallest, comm);
+    if (radius < largest_cell)
+      throw InputError("coupling",
+                       "'kernel radius' (" + std::to_string(radius) +
+                         " m) is smaller than the largest cell diagonal (" +
+                         std::to_string(largest_cell) +
+                         " m): a particle could miss every node");
+
+    // The table of the locally owned unconstrained nodes, then of all.
+    std::vector<Node> mine;
+    std::vector<bool> listed(dof_s.n_locally_owned_dofs(), false);
+    const auto        owned = dof_s.locally_owned_dofs();
+    for (const auto &cell : dof_s.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const typename DoFHandler<dim>::active_cell_iterator vcell(
+            &tria, cell->level(), cell->index(), &dof_v);
+          for (const unsigned int v : cell->vertex_indices())
+            {
+              const auto g = cell->vertex_dof_index(v, 0);
+              if (!owned.is_element(g) || hanging.is_constrained(g))
+                continue;
+              const auto k = owned.index_within_set(g);
+              if (listed[k])
+                continue;
+              listed[k] = true;
+              Node n;
+              n.position   = cell->vertex(v);
+              n.volume     = volume(g);
+              n.scalar_dof = g;
+              for (unsigned int c = 0; c < 2 * dim; ++c)
+                n.velocity_dofs[c] = vcell->vertex_dof_index(v, c);
+              mine.push_back(n);
+            }
+        }
+    // Flattened to doubles for the exchange (dof indices below 2^53 are
+    // exact).
+    constexpr unsigned int width = dim + 2 + 2 * dim;
+    std::vector<double>    flat;
+    for (const auto &n : mine)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          flat.push_back(n.position[d]);
+        flat.push_back(n.volume);
+        flat.push_back(n.scalar_dof);
+        for (const auto g : n.velocity_dofs)
+          flat.push_back(g);
+      }
+    nodes.clear();
+    for (const auto &part : Utilities::MPI::all_gather(comm, flat))
+      for (std::size_t k = 0; k + width <= part.size(); k += width)
+        {
+          Node n;
+          for (unsigned int d = 0; d < dim; ++d)
+            n.position[d] = part[k + d];
+          n.volume     = part[k + dim];
+          n.scalar_dof = static_cast<types::global_dof_index>(part[k + dim + 1]);
+          for (unsigned int c = 0; c < 2 * dim; ++c)
+            n.velocity_dofs[c] = static_cast<types::global_dof_index>(part[k + dim + 2 + c]);
+          nodes.push_back(n);
+        }
+
+    Point<dim> upper = nodes.front().position;
+    origin           = upper;
+    for (const auto &n : nodes)
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          origin[d] = std::min(origin[d], n.position[d]);
+          upper[d]  = std::max(upper[d], n.position[d]);
+        }
+    unsigned int n_total = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        n_buckets[d] = static_cast<unsigned int>((upper[d] - origin[d]) / radius) + 1;
+        n_total *= n_buckets[d];
+      }
+    buckets.assign(n_total, {});
+    for (unsigned int j = 0; j < nodes.size(); ++j)
+      {
+        std::array<int, dim> b;
+        for (unsigned int d = 0; d < dim; ++d)
+          b[d] = static_cast<int>((nodes[j].position[d] - origin[d]) / radius);
+        buckets[bucket_of(b)].push_back(j);
+      }
+  }
+
+  template <int dim>
+  unsigned int
+  ParticleFluidCoupling<dim>::bucket_of(const std::array<int, dim> &b) const
+  {
+    unsigned int k = 0;
+    for (int d = dim - 1; d >= 0; --d)
+      k = k * n_buckets[d] + b[d];
+    return k;
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::load_cell(
+    const typename DoFHandler<dim>::active_cell_iterator &cell,
+    CellCache                                            &cache) const
+  {
+    const auto &dof_v = continuum.velocity_dof_handler();
+    const typename DoFHandler<dim>::active_cell_iterator vcell(
+      &cell->get_triangulation(), cell->level(), cell->index(), &dof_v);
+    const auto &eps_m = continuum.medium_fraction();
+    const auto &eps_p = continuum.particle_sources().eps_p;
+    const auto &p     = continuum.pressure();
+    const auto &u     = continuum.velocities();
+    cache.cell  = cell;
+    cache.lower = cell->vertex(0);
+    cache.upper = cell->vertex(n_vertices - 1);
+    for (const unsigned int v : cell->vertex_indices())
+      {
+        // Vertex v sits at the corner whose coordinate d is the upper one
+        // if bit d of v is set (deal.II's lexicographic vertex order).
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const double expected = (v >> d) & 1 ? cache.upper[d] : cache.lower[d];
+            if (std::abs(cell->vertex(v)[d] - expected) > 1e-9 * cell->diameter())
+              throw RunError("the particle coupling needs cells that are "
+                             "axis-aligned boxes; the cell at " +
+                             Utilities::to_string(cell->center()[0]) + ", " +
+                             Utilities::to_string(cell->center()[1]) + " is not");
+          }
+        const auto g = cell->vertex_dof_index(v, 0);
+        cache.eps_m[v] = eps_m(g);
+        cache.eps_p[v] = eps_p(g);
+        cache.p[v]     = p(g);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            cache.u_g[v][d] = u(vcell->vertex_dof_index(v, d));
+            cache.u_m[v][d] = u(vcell->vertex_dof_index(v, dim + d));
+          }
+      }
+    cache.valid = true;
+  }
+
+  template <int dim>
+  bool
+  ParticleFluidCoupling<dim>::fields_at(const Point<dim> &x, CellCache &cache) const
+  {
+    if (cache.valid)
+      {
+        bool inside = true;
+        for (unsigned int d = 0; d < dim; ++d)
+          inside = inside && x[d] >= cache.lower[d] && x[d] <= cache.upper[d];
+        if (inside)
+          return true;
+      }
+    const auto &dof_s = continuum.scalar_dof_handler();
+    typename Triangulation<dim>::active_cell_iterator hint =
+      cache.valid ? typename Triangulation<dim>::active_cell_iterator(cache.cell) :
+                    typename Triangulation<dim>::active_cell_iterator();
+    typename Triangulation<dim>::active_cell_iterator found;
+    try
+      {
+        found = GridTools::find_active_cell_around_point(*grid_cache, x, hint).first;
+      }
+    catch (...)
+      {
+        found = typename Triangulation<dim>::active_cell_iterator();
+      }
+    if (found.state() != IteratorState::valid || found->is_artificial())
+      {
+        cache.valid = false;
+        return false;
+      }
+    load_cell(typename DoFHandler<dim>::active_cell_iterator(&found->get_triangulation(),
+                                                               found->level(),
+                                                               found->index(), &dof_s),
+              cache);
+    return true;
+  }
+
+  template <int dim>
+  typename ParticleFluidCoupling<dim>::Fields
+  ParticleFluidCoupling<dim>::interpolate(const Point<dim> &x, const CellCache &c) const
+  {
+    std::array<double, dim> xi, h;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        h[d]  = c.upper[d] - c.lower[d];
+        xi[d] = std::clamp((x[d] - c.lower[d]) / h[d], 0., 1.);
+      }
+    Fields f{0., 0., 0., {}, {}, {}};
+    for (unsigned int v = 0; v < n_vertices; ++v)
+      {
+        double         phi = 1.;
+        Tensor<1, dim> grad;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const bool upper = (v >> d) & 1;
+            phi *= upper ? xi[d] : 1. - xi[d];
+          }
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            double g = ((v >> d) & 1 ? 1. : -1.) / h[d];
+            for (unsigned int e = 0; e < dim; ++e)
+              if (e != d)
+                g *= (v >> e) & 1 ? xi[e] : 1. - xi[e];
+            grad[d] = g;
+          }
+        f.eps_m += phi * c.eps_m[v];
+        f.eps_p += phi * c.eps_p[v];
+        f.u_g += phi * c.u_g[v];
+        f.u_m += phi * c.u_m[v];
+        f.grad_p += c.p[v] * grad;
+      }
+    f.eps_m = std::clamp(f.eps_m, 0., 1.);
+    f.eps_p = std::max(f.eps_p, 0.);
+    // As in the continuum: the gas fraction stays above the packed one.
+    f.eps_g = std::max(1. - f.eps_m - f.eps_p,
+                       fluid.packed_void_fraction() - fluid.packing_tolerance);
+    return f;
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::begin_sub_cycle()
+  {
+    for (auto &r : records)
+      {
+        r.second.sums = Accumulator();
+        // The continuum advanced: the cell stays, its values are reloaded.
+        if (r.second.cache.valid)
+          load_cell(r.second.cache.cell, r.second.cache);
+      }
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::evaluate(const dem::ParticleState<dim> &state,
+                                       dem::FluidForces<dim>         &forces)
+  {
+    const double d_p = particles.diameter, V = particle_volume;
+    const double eps_g_star = fluid.packed_void_fraction();
+    // The state holds the ghost particles after the local ones.
+    for (unsigned int i = 0; i < forces.coefficient.size(); ++i)
+      {
+        Record     &r = records[state.id[i]];
+        const auto &x = state.position[i];
+        const auto &v = state.velocity[i];
+        if (!fields_at(x, r.cache))
+          continue; // outside the fields of this rank: no fluid force
+        const Fields f     = interpolate(x, r.cache);
+        const double rho_p = particles.densities[state.density_class[i]];
+        // (M12) with D_gp of the particle's own diameter, (M13).
+        const double D_g = closures::gidaspow_drag_per_solid_volume(
+          f.eps_g, (f.u_g - v).norm(), d_p, fluid.gas, fluid.drag_switch);
+        const double D_m = closures::syamlal_drag_per_particle_volume(
+          f.eps_g, f.eps_m, f.eps_p, (f.u_m - v).norm(), fluid.medium.diameter,
+          fluid.medium.density, d_p, rho_p,
+          closures::frictional_pressure(f.eps_g, eps_g_star), prm.medium_particle);
+        const Tensor<1, dim> pressure = -V * f.grad_p;
+        forces.explicit_part[i] = pressure;
+        forces.coefficient[i]   = V * (D_g + D_m);
+        if (D_g + D_m > 0.)
+          forces.fluid_velocity[i] = (D_g * f.u_g + D_m * f.u_m) / (D_g + D_m);
+
+        auto &s = r.sums;
+        ++s.n_samples;
+        s.density_class = state.density_class[i];
+        for (unsigned int d = 0; d < dim; ++d)
+          s.position[d] += x[d];
+        s.coefficient_gas += V * D_g;
+        s.coefficient_medium += V * D_m;
+        s.gas_drag += V * D_g * (f.u_g - v);
+        s.medium_drag += V * D_m * (f.u_m - v);
+        s.pressure += pressure;
+      }
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::end_sub_cycle()
+  {
+    averages.clear();
+    forces_of_last_cycle.clear();
+    for (auto it = records.begin(); it != records.end();)
+      {
+        const auto &s = it->second.sums;
+        if (s.n_samples == 0) // the particle left this rank (or the bed)
+          {
+            it = records.erase(it);
+            continue;
+          }
+        const double w = 1. / s.n_samples;
+        averages.push_back({Point<dim>(w * s.position), w * s.coefficient_gas,
+                            w * s.coefficient_medium, w * s.gas_drag,
+                            w * s.medium_drag});
+        forces_of_last_cycle[it->first] = {s.density_class, w * s.gas_drag,
+                                           w * s.medium_drag, w * s.pressure};
+        ++it;
+      }
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::kernel_weights(const Point<dim>          &x,
+                                             std::vector<unsigned int> &near,
+                                             std::vector<double>       &weights) const
+  {
+    near.clear();
+    weights.clear();
+    std::array<int, dim> lo, hi;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        const int b = static_cast<int>(std::floor((x[d] - origin[d]) / radius));
+        lo[d]       = std::max(b - 1, 0);
+        hi[d]       = std::min(b + 1, static_cast<int>(n_buckets[d]) - 1);
+      }
+    double               sum = 0.;
+    std::array<int, dim> b   = lo;
+    while (true)
+      {
+        for (const unsigned int j : buckets[bucket_of(b)])
+          {
+            const double w = kernel_shape(x.distance(nodes[j].position) / radius);
+            if (w > 0.)
+              {
+                near.push_back(j);
+                weights.push_back(w);
+                sum += w * nodes[j].volume;
+              }
+          }
+        unsigned int d = 0;
+        while (d < dim && ++b[d] > hi[d])
+          {
+            b[d] = lo[d];
+            ++d;
+          }
+        if (d == dim)
+          break;
+      }
+    AssertThrow(sum > 0., ExcMessage("a particle has no mesh node within the kernel radius"));
+    for (double &w : weights)
+      w /= sum;
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::deposit(
+    typename continuum::TwoFluidSolver<dim>::ParticleSources &sources) const
+  {
+    const auto &dof_s = continuum.scalar_dof_handler();
+    const auto &dof_v = continuum.velocity_dof_handler();
+    const MPI_Comm comm = dof_s.get_triangulation().get_communicator();
+    // Owned vectors: Epetra collects the entries of other ranks' nodes.
+    TrilinosWrappers::MPI::Vector eps_p(dof_s.locally_owned_dofs(), comm),
+      coefficient_gas(dof_s.locally_owned_dofs(), comm),
+      coefficient_medium(dof_s.locally_owned_dofs(), comm),
+      force(dof_v.locally_owned_dofs(), comm);
+    std::vector<unsigned int>            near;
+    std::vector<double>                  weights;
+    std::vector<types::global_dof_index> s_index, v_index;
+    std::vector<double>                  s_eps, s_cg, s_cm, v_force;
+    for (const auto &a : averages)
+      {
+        kernel_weights(a.position, near, weights);
+        for (unsigned int k = 0; k < near.size(); ++k)
+          {
+            const Node  &n = nodes[near[k]];
+            const double K = weights[k] / depth;
+            s_index.push_back(n.scalar_dof);
+            s_eps.push_back(K * particle_volume);
+            s_cg.push_back(K * a.coefficient_gas);
+            s_cm.push_back(K * a.coefficient_medium);
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                // The particles' reaction on the gas and the medium.
+                v_index.push_back(n.velocity_dofs[d]);
+                v_force.push_back(-K * a.gas_drag[d]);
+                v_index.push_back(n.velocity_dofs[dim + d]);
+                v_force.push_back(-K * a.medium_drag[d]);
+              }
+          }
+      }
+    eps_p.add(s_index, s_eps);
+    coefficient_gas.add(s_index, s_cg);
+    coefficient_medium.add(s_index, s_cm);
+    force.add(v_index, v_force);
+
+    for (auto *target : {&eps_p, &coefficient_gas, &coefficient_medium})
+      {
+        target->compress(VectorOperation::add);
+        hanging_s->distribute(*target);
+      }
+    force.compress(VectorOperation::add);
+    hanging_v->distribute(force);
+    sources.eps_p                   = eps_p;
+    sources.drag_coefficient_gas    = coefficient_gas;
+    sources.drag_coefficient_medium = coefficient_medium;
+    sources.drag_force              = force;
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::deposit_volume(
+    const dem::ParticleState<dim>                            &state,
+    const unsigned int                                        n_local,
+    typename continuum::TwoFluidSolver<dim>::ParticleSources &sources)
+  {
+    averages.clear();
+    for (unsigned int i = 0; i < n_local; ++i)
+      averages.push_back({state.position[i], 0., 0., Tensor<1, dim>(), Tensor<1, dim>()});
+    deposit(sources);
+  }
+
+  template <int dim>
+  Tensor<1, dim>
+  ParticleFluidCoupling<dim>::total_particle_drag() const
+  {
+    Tensor<1, dim> sum;
+    for (const auto &a : averages)
+      sum += a.gas_drag + a.medium_drag;
+    const MPI_Comm comm =
+      continuum.scalar_dof_handler().get_triangulation().get_communicator();
+    for (unsigned int d = 0; d < dim; ++d)
+      sum[d] = Utilities::MPI::sum(sum[d], comm);
+    return sum;
+  }
+
+  template class ParticleFluidCoupling<2>;
+  template class ParticleFluidCoupling<3>;
+} // namespace flotsam::coupling

@@ -1,0 +1,92 @@
+// A coupled bed for the coupling tests: mesh, continuum, DEM and coupling
+// built from parameter-file text, stepped in the order of the application
+// (Simulation: continuum step, DEM sub-cycle with the new fields, deposit).
+// Not a test itself (no .output next to it).
+#ifndef flotsam_tests_coupling_coupling_test_tools_h
+#define flotsam_tests_coupling_coupling_test_tools_h
+
+#include <flotsam/coupling/particle_fluid_coupling.h>
+#include <flotsam/dem/dem_solver.h>
+
+#include "../continuum/continuum_test_tools.h"
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace test
+{
+  template <int dim>
+  struct CoupledBed
+  {
+    flotsam::Parameters                                    prm;
+    dealii::parallel::distributed::Triangulation<dim, dim> tria;
+    dealii::MappingQ<dim>                                  mapping;
+    dealii::TimerOutput                                    timer;
+    std::unique_ptr<flotsam::continuum::TwoFluidSolver<dim>>       continuum;
+    std::unique_ptr<flotsam::dem::DEMSolver<dim>>                  dem;
+    std::unique_ptr<flotsam::coupling::ParticleFluidCoupling<dim>> coupling;
+    double time = 0.;
+
+    // refine(tria) may refine the mesh before anything is set up.
+    CoupledBed(const std::string                                       &parameters,
+               const std::vector<flotsam::dem::ParticleSeed<dim>>      &seeds,
+               std::function<void(dealii::parallel::distributed::Triangulation<dim, dim> &)>
+                 refine = {})
+      : tria(MPI_COMM_WORLD)
+      , mapping(1)
+      , timer(MPI_COMM_WORLD, std::cout, dealii::TimerOutput::never,
+              dealii::TimerOutput::wall_times)
+    {
+      dealii::ParameterHandler handler;
+      flotsam::Parameters::declare_parameters(handler);
+      handler.parse_input_from_string(parameters);
+      prm.parse_parameters(handler);
+      prm.geometry.create_mesh(tria);
+      if (refine)
+        refine(tria);
+      continuum = std::make_unique<flotsam::continuum::TwoFluidSolver<dim>>(
+        tria, mapping, prm.fluid, prm.geometry, prm.control.template gravity<dim>(), timer);
+      continuum->setup();
+      dem = std::make_unique<flotsam::dem::DEMSolver<dim>>(
+        tria, mapping, prm.geometry, prm.particles, prm.control.template gravity<dim>(),
+        prm.control.dem_steps_per_collision);
+      dem->insert_particles(seeds);
+      coupling = std::make_unique<flotsam::coupling::ParticleFluidCoupling<dim>>(
+        prm.coupling, prm.fluid, prm.particles, *continuum);
+      coupling->reinit();
+      dem->set_fluid_force_model(coupling.get());
+      std::vector<double> mass;
+      for (const unsigned int c : dem->density_classes())
+        mass.push_back(dem->particle_mass(c));
+      auto &sources = continuum->particle_sources();
+      coupling->deposit_volume({dem->positions(), dem->velocities(), mass,
+                                dem->density_classes(), dem->ids()},
+                               dem->n_local(), sources);
+      sources.eps_p_old = sources.eps_p;
+    }
+
+    // One step of dt (halved until the continuum accepts it).
+    double
+    step(double dt)
+    {
+      while (true)
+        {
+          const auto report = continuum->advance(dt);
+          if (report.accepted)
+            break;
+          dt *= 0.5;
+          AssertThrow(dt >= prm.control.minimum_time_step, dealii::ExcMessage(report.failure));
+        }
+      coupling->begin_sub_cycle();
+      dem->fluid_fields_changed();
+      dem->advance_to(time + dt);
+      coupling->end_sub_cycle();
+      coupling->deposit(continuum->particle_sources());
+      time += dt;
+      return dt;
+    }
+  };
+} // namespace test
+
+#endif
