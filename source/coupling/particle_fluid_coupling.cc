@@ -49,8 +49,8 @@ namespace flotsam::coupling
     , particles(particles)
     , continuum(continuum)
     , particle_volume(M_PI * std::pow(particles.diameter, 3) / 6.)
-    , radius(parameters.kernel_radius * particles.diameter)
     , depth(dim == 2 ? particles.slab_thickness : 1.)
+    , radius(parameters.kernel_radius * particles.diameter)
   {}
 
   template <int dim>
@@ -96,12 +96,8 @@ namespace flotsam::coupling
     volume.compress(VectorOperation::add);
     largest_cell       = Utilities::MPI::max(largest_cell, comm);
     smallest_cell_size = Utilities::MPI::min(smallest, comm);
-    if (radius < largest_cell)
-      throw InputError("coupling",
-                       "'kernel radius' (" + std::to_string(radius) +
-                         " m) is smaller than the largest cell diagonal (" +
-                         std::to_string(largest_cell) +
-                         " m): a particle could miss every node");
+    // A kernel narrower than a cell could miss every node.
+    radius = std::max(prm.kernel_radius * particles.diameter, largest_cell);
 
     // The table of the locally owned unconstrained nodes, then of all.
     std::vector<Node> mine;

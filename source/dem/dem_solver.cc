@@ -293,9 +293,9 @@ namespace flotsam::dem
 
   template <int dim>
   void
-  DEMSolver<dim>::insert_random_particles()
+  DEMSolver<dim>::insert_random_particles(const double clearance)
   {
-    insert_particles(random_particle_seeds<dim>(geometry, prm));
+    insert_particles(random_particle_seeds<dim>(geometry, prm, clearance));
   }
 
   template <int dim>

@@ -10,7 +10,9 @@ namespace flotsam::dem
 {
   template <int dim>
   std::vector<ParticleSeed<dim>>
-  random_particle_seeds(const BedGeometry &geometry, const DEMParameters &prm)
+  random_particle_seeds(const BedGeometry   &geometry,
+                        const DEMParameters &prm,
+                        const double         clearance)
   {
     const unsigned int n = prm.number_per_density * prm.n_classes();
     const double       r = 0.5 * prm.diameter;
@@ -34,15 +36,19 @@ namespace flotsam::dem
         low[d]  = r + gap;
         high[d] = geometry.extent<dim>(d) - r - gap;
       }
-    low[dim - 1]  = geometry.static_bed_height + r + gap;
-    high[dim - 1] = geometry.static_bed_height + layer - r - gap;
-    if (geometry.static_bed_height + layer > geometry.height)
+    const double base = geometry.static_bed_height + clearance;
+    low[dim - 1]      = base + r + gap;
+    high[dim - 1]     = base + layer - r - gap;
+    if (base + layer > geometry.height)
       throw InputError(
         "particles/number per density",
         "the " + std::to_string(n) + " particles need a layer of " +
           std::to_string(layer) + " m above the static bed at " +
-          std::to_string(geometry.static_bed_height) +
-          " m (insertion volume fraction " +
+          std::to_string(geometry.static_bed_height) + " m" +
+          (clearance > 0. ? " + " + std::to_string(clearance) +
+                              " m of clearance for the coupling kernel" :
+                            std::string()) +
+          " (insertion volume fraction " +
           std::to_string(prm.insertion_volume_fraction) +
           "), which does not fit below the domain height " +
           std::to_string(geometry.height) + " m");
@@ -91,7 +97,7 @@ namespace flotsam::dem
   }
 
   template std::vector<ParticleSeed<2>>
-  random_particle_seeds<2>(const BedGeometry &, const DEMParameters &);
+  random_particle_seeds<2>(const BedGeometry &, const DEMParameters &, double);
   template std::vector<ParticleSeed<3>>
-  random_particle_seeds<3>(const BedGeometry &, const DEMParameters &);
+  random_particle_seeds<3>(const BedGeometry &, const DEMParameters &, double);
 } // namespace flotsam::dem

@@ -5,7 +5,9 @@
 #include <flotsam/io/csv_writer.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace flotsam::diagnostics
 {
@@ -92,6 +94,44 @@ namespace flotsam::diagnostics
   }
 
   template <int dim>
+  std::map<std::string, double>
+  particle_force_values(const dem::DEMSolver<dim>                  &dem,
+                        const coupling::ParticleFluidCoupling<dim> &coupling,
+                        const double                                gravity)
+  {
+    const auto        &densities = dem.parameters().densities;
+    const unsigned int nc        = densities.size();
+    // Per class: count, then the six sums.
+    std::vector<double> sums(7 * nc, 0.);
+    for (const auto &[id, f] : coupling.particle_forces())
+      {
+        double *s = &sums[7 * f.density_class];
+        s[0] += 1.;
+        s[1] += f.gas_drag[dim - 1];
+        s[2] += f.medium_drag[dim - 1];
+        s[3] += f.pressure[dim - 1];
+        s[4] += f.gas_drag[dim - 1] + f.medium_drag[dim - 1] + f.pressure[dim - 1];
+        s[5] += f.gas_drag.norm();
+        s[6] += f.medium_drag.norm();
+      }
+    std::vector<double> global(sums.size());
+    Utilities::MPI::sum(sums, dem.communicator(), global);
+    std::map<std::string, double> row;
+    const std::array<std::string, 6> prefix = {
+      {"fz_gd_", "fz_cd_", "fz_p_", "fz_total_", "f_gd_mag_", "f_cd_mag_"}};
+    for (unsigned int c = 0; c < nc; ++c)
+      {
+        const double n      = global[7 * c];
+        const double weight = dem.particle_mass(c) * gravity;
+        for (unsigned int k = 0; k < prefix.size(); ++k)
+          row[prefix[k] + class_suffix(densities[c])] =
+            n > 0. ? global[7 * c + 1 + k] / (n * weight) :
+                     std::numeric_limits<double>::quiet_NaN();
+      }
+    return row;
+  }
+
+  template <int dim>
   LayerStatistics<dim>::LayerStatistics(const LayerParameters    &parameters,
                                         const dem::DEMParameters &dem)
     : prm(parameters)
@@ -166,6 +206,14 @@ namespace flotsam::diagnostics
   particle_timeseries_values<2>(const dem::DEMSolver<2> &);
   template std::map<std::string, double>
   particle_timeseries_values<3>(const dem::DEMSolver<3> &);
+  template std::map<std::string, double>
+  particle_force_values<2>(const dem::DEMSolver<2> &,
+                           const coupling::ParticleFluidCoupling<2> &,
+                           double);
+  template std::map<std::string, double>
+  particle_force_values<3>(const dem::DEMSolver<3> &,
+                           const coupling::ParticleFluidCoupling<3> &,
+                           double);
   template class LayerStatistics<2>;
   template class LayerStatistics<3>;
 } // namespace flotsam::diagnostics

@@ -38,10 +38,11 @@ namespace flotsam::io
     const double                                          time,
     const parallel::distributed::Triangulation<dim, dim> &tria,
     const Particles::ParticleHandler<dim, dim>           &particles,
-    const FieldHook                                      &add_fields)
+    const FieldHook                                      &add_fields,
+    const ParticleForceHook                              &fluid_forces)
   {
     write_fields(time, tria, particles, add_fields);
-    write_particles(time, tria, particles);
+    write_particles(time, tria, particles, fluid_forces);
     ++counter;
   }
 
@@ -106,7 +107,8 @@ namespace flotsam::io
   SnapshotWriter<dim>::write_particles(
     const double                                          time,
     const parallel::distributed::Triangulation<dim, dim> &tria,
-    const Particles::ParticleHandler<dim, dim>           &particles)
+    const Particles::ParticleHandler<dim, dim>           &particles,
+    const ParticleForceHook                              &fluid_forces)
   {
     const MPI_Comm comm = tria.get_communicator();
     using namespace dem::property;
@@ -152,6 +154,12 @@ namespace flotsam::io
           local.push_back(props[velocity_x + d]);
         for (unsigned int d = 0; d < 3; ++d)
           local.push_back(props[force_x + d]);
+        std::array<Tensor<1, dim>, 3> f;
+        if (!fluid_forces || !fluid_forces(p.get_id(), f))
+          f = {};
+        for (const auto &part : f)
+          for (unsigned int d = 0; d < 3; ++d)
+            local.push_back(d < dim ? part[d] : 0.);
       }
     const auto all = Utilities::MPI::gather(comm, local, 0);
     if (Utilities::MPI::this_mpi_process(comm) != 0)
@@ -160,19 +168,19 @@ namespace flotsam::io
     std::ofstream pvd(directory + "/particles.pvd");
     DataOutBase::write_pvd_record(pvd, particle_records);
 
-    constexpr unsigned int   stride = 11;
-    std::vector<std::vector<double>> columns(5);
+    const std::vector<std::string> dataset_names = {
+      "id", "density_class", "position", "velocity", "force",
+      "gas_drag", "medium_drag", "pressure_force"};
+    constexpr unsigned int   stride = 2 + 6 * 3;
+    std::vector<std::vector<double>> columns(dataset_names.size());
     for (const auto &chunk : all)
       for (unsigned int k = 0; k + stride <= chunk.size(); k += stride)
         {
           columns[0].push_back(chunk[k]);
           columns[1].push_back(chunk[k + 1]);
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              columns[2].push_back(chunk[k + 2 + d]);
-              columns[3].push_back(chunk[k + 5 + d]);
-              columns[4].push_back(chunk[k + 8 + d]);
-            }
+          for (unsigned int c = 2; c < columns.size(); ++c)
+            for (unsigned int d = 0; d < 3; ++d)
+              columns[c].push_back(chunk[k + 2 + 3 * (c - 2) + d]);
         }
     const std::string filename = directory + "/particles.h5";
     HDF5::File        file(filename,
@@ -181,9 +189,7 @@ namespace flotsam::io
     auto group = file.create_group("snapshot_" + Utilities::int_to_string(counter, 5));
     group.set_attribute("time", time);
     const hsize_t n = columns[0].size();
-    const std::vector<std::string> dataset_names = {
-      "id", "density_class", "position", "velocity", "force"};
-    for (unsigned int c = 0; c < 5; ++c)
+    for (unsigned int c = 0; c < columns.size(); ++c)
       {
         const std::vector<hsize_t> dims =
           (c < 2) ? std::vector<hsize_t>{n} : std::vector<hsize_t>{n, 3};

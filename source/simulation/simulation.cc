@@ -60,32 +60,39 @@ namespace flotsam
     dem = std::make_unique<dem::DEMSolver<dim>>(
       tria, mapping, prm.geometry, prm.particles,
       prm.control.template gravity<dim>(), prm.control.dem_steps_per_collision);
-    dem->insert_random_particles();
+    double clearance = 0.;
     if (prm.fluid.enabled)
       {
         continuum = std::make_unique<continuum::TwoFluidSolver<dim>>(
           tria, mapping, prm.fluid, prm.geometry,
           prm.control.template gravity<dim>(), timer);
         continuum->setup();
-        if (prm.coupling.enabled && dem->n_particles() > 0)
+        if (prm.coupling.enabled && prm.particles.number_per_density > 0)
           {
             coupling = std::make_unique<coupling::ParticleFluidCoupling<dim>>(
               prm.coupling, prm.fluid, prm.particles, *continuum);
             coupling->reinit();
-            dem->set_fluid_force_model(coupling.get());
-            // The particles are there from the start: no displacement
-            // source in the first step.
-            std::vector<double> mass;
-            for (const unsigned int c : dem->density_classes())
-              mass.push_back(dem->particle_mass(c));
-            auto &sources = continuum->particle_sources();
-            coupling->deposit_volume(dem::ParticleState<dim>{dem->positions(),
-                                                             dem->velocities(), mass,
-                                                             dem->density_classes(),
-                                                             dem->ids()},
-                                     dem->n_local(), sources);
-            sources.eps_p_old = sources.eps_p;
+            // The kernel of a particle resting on the packed medium would
+            // put its volume into the bed's top nodes, where eps_g would
+            // fall below the packed void fraction (P* of 1e11 Pa).
+            clearance = coupling->kernel_radius();
           }
+      }
+    dem->insert_random_particles(clearance);
+    if (coupling)
+      {
+        dem->set_fluid_force_model(coupling.get());
+        // The particles are there from the start: no displacement source in
+        // the first step.
+        std::vector<double> mass;
+        for (const unsigned int c : dem->density_classes())
+          mass.push_back(dem->particle_mass(c));
+        auto &sources = continuum->particle_sources();
+        coupling->deposit_volume(dem::ParticleState<dim>{dem->positions(), dem->velocities(),
+                                                         mass, dem->density_classes(),
+                                                         dem->ids()},
+                                 dem->n_local(), sources);
+        sources.eps_p_old = sources.eps_p;
       }
     proposed_dt = prm.control.initial_time_step;
 
@@ -300,6 +307,10 @@ namespace flotsam
         row["eps_m_min"]         = d.eps_m_min;
         row["eps_m_max"]         = d.eps_m_max;
       }
+    if (coupling)
+      for (const auto &[name, value] : diagnostics::particle_force_values(
+             *dem, *coupling, prm.control.template gravity<dim>().norm()))
+        row[name] = value;
     if (timeseries)
       timeseries->write_row(row);
     if (prm.control.echo_timeseries)
@@ -328,8 +339,18 @@ namespace flotsam
     TimerOutput::Scope t(timer, "output");
     dem->update_cell_association();
     if (continuum)
-      snapshots->write(time, tria, dem->particle_handler(),
-                       [this](DataOut<dim, dim> &out) { continuum->add_fields(out); });
+      snapshots->write(
+        time, tria, dem->particle_handler(),
+        [this](DataOut<dim, dim> &out) { continuum->add_fields(out); },
+        [this](const types::particle_index id, std::array<Tensor<1, dim>, 3> &f) {
+          if (!coupling)
+            return false;
+          const auto it = coupling->particle_forces().find(id);
+          if (it == coupling->particle_forces().end())
+            return false;
+          f = {{it->second.gas_drag, it->second.medium_drag, it->second.pressure}};
+          return true;
+        });
     else
       snapshots->write(time, tria, dem->particle_handler());
     ++n_snapshots;

@@ -116,6 +116,7 @@ namespace flotsam::coupling
     Tensor<1, dim>
     total_particle_drag() const;
 
+    // The kernel radius, at least the largest cell diagonal [m].
     double
     kernel_radius() const
     {
@@ -183,7 +184,8 @@ namespace flotsam::coupling
     const continuum::TwoFluidParameters  fluid;
     const dem::DEMParameters             particles;
     const continuum::TwoFluidSolver<dim> &continuum;
-    const double                         particle_volume, radius, depth;
+    const double                         particle_volume, depth;
+    double                               radius; // the kernel's [m]
     double                               smallest_cell_size = 0.;
 
     // Every unconstrained scalar node of the mesh (all ranks): position,

@@ -106,9 +106,10 @@ namespace flotsam::dem
     ~DEMSolver();
 
     // Seeded random, non-overlapping insertion of 'number per density'
-    // particles of each class above the static bed (DEMParameters).
+    // particles of each class above the static bed (DEMParameters), the
+    // lowest at least clearance [m] above its surface.
     void
-    insert_random_particles();
+    insert_random_particles(double clearance = 0.);
     void
     insert_particles(const std::vector<ParticleSeed<dim>> &seeds);
 

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <flotsam/coupling/particle_fluid_coupling.h>
 #include <flotsam/dem/dem_solver.h>
 
 #include <map>
@@ -37,6 +38,16 @@ namespace flotsam::diagnostics
   template <int dim>
   std::map<std::string, double>
   particle_timeseries_values(const dem::DEMSolver<dim> &dem);
+
+  // The fluid-force columns per density class (CASES.md): the mean
+  // vertical gas drag, medium drag and pressure force of the last DEM
+  // sub-cycle and their sum, and the mean magnitudes of the two drags, each
+  // divided by the particle weight m g; collective.
+  template <int dim>
+  std::map<std::string, double>
+  particle_force_values(const dem::DEMSolver<dim>                     &dem,
+                        const coupling::ParticleFluidCoupling<dim> &coupling,
+                        double                                        gravity);
 
   // Where each density class sits: the share of its mass in each horizontal
   // layer (bottom to top; particles above the top layer count in it),

@@ -1,6 +1,10 @@
 #ifndef flotsam_io_snapshot_writer_h
 #define flotsam_io_snapshot_writer_h
 
+#include <deal.II/base/tensor.h>
+#include <deal.II/particles/particle.h>
+
+#include <array>
 #include <functional>
 #include <string>
 #include <utility>
@@ -38,11 +42,16 @@ namespace flotsam::io
 
     // add_fields attaches the continuum's fields, if there are any.
     using FieldHook = std::function<void(dealii::DataOut<dim, dim> &)>;
+    // The fluid forces on a particle (gas drag, medium drag, pressure) [N];
+    // false if it has none (zeros are written).
+    using ParticleForceHook = std::function<bool(dealii::types::particle_index,
+                                                 std::array<dealii::Tensor<1, dim>, 3> &)>;
     void
     write(double                                                      time,
           const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
           const dealii::Particles::ParticleHandler<dim, dim> &particles,
-          const FieldHook                                    &add_fields = {});
+          const FieldHook                                    &add_fields = {},
+          const ParticleForceHook                            &fluid_forces = {});
 
   private:
     void
@@ -53,7 +62,8 @@ namespace flotsam::io
     void
     write_particles(double                                                      time,
                     const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
-                    const dealii::Particles::ParticleHandler<dim, dim> &particles);
+                    const dealii::Particles::ParticleHandler<dim, dim> &particles,
+                    const ParticleForceHook                            &fluid_forces);
 
     std::string                                directory;
     double                                     slab_thickness;
