@@ -9,10 +9,12 @@
 #include <flotsam/simulation/mesh_adaptation.h>
 #include <flotsam/simulation/simulation.h>
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <filesystem>
 #include <iomanip>
+#include <numeric>
 #include <sstream>
 
 namespace flotsam
@@ -395,6 +397,26 @@ namespace flotsam
     for (unsigned int c = 0; c < heights.size(); ++c)
       line << ' ' << diagnostics::class_suffix(prm.particles.densities[c])
            << ": " << std::setprecision(4) << heights[c];
+    if (coupling && heights.size() > 1 && dem->n_particles() > 0)
+      {
+        // Classes are listed by density; segregated means each class sits
+        // above the next heavier one.
+        std::vector<unsigned int> order(heights.size());
+        std::iota(order.begin(), order.end(), 0u);
+        std::sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
+          return prm.particles.densities[a] < prm.particles.densities[b];
+        });
+        unsigned int inversions = 0;
+        for (unsigned int k = 0; k + 1 < order.size(); ++k)
+          if (!(heights[order[k]] > heights[order[k + 1]]))
+            ++inversions;
+        line << "\nflotsam: the lightest class sits "
+             << (heights[order.front()] > heights[order.back()] ? "above" : "below")
+             << " the heaviest (" << std::setprecision(3)
+             << heights[order.front()] - heights[order.back()] << " m); "
+             << inversions << " of " << order.size() - 1
+             << " neighbouring pairs of classes are out of density order";
+      }
     pcout << line.str() << '\n'
           << "flotsam: results in " << prm.control.output_directory
           << "/ (timeseries.csv, layers.csv, solution.pvd/.xdmf, "
