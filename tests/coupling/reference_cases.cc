@@ -1,0 +1,102 @@
+// The four reference cases (VERIFICATION.md, runs): each parameter file of
+// parameter_files/ starts, runs three continuum steps with its particles
+// coupled, and writes the output contract of CASES.md. Checked per case:
+// the files exist, timeseries.csv has every contract column, and in its
+// last row the continuum and fluid-force columns are finite (the coupling
+// acted), the pressure drop is positive and eps_m stays in [0, 0.61].
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <flotsam/simulation/simulation.h>
+
+#include "../continuum/continuum_test_tools.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace
+{
+  std::vector<std::string>
+  split(const std::string &line)
+  {
+    std::vector<std::string> fields;
+    std::stringstream        s(line);
+    for (std::string f; std::getline(s, f, ',');)
+      fields.push_back(f);
+    return fields;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  using namespace dealii;
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const auto source = std::filesystem::path(__FILE__).parent_path() / ".." / ".." /
+                      "parameter_files";
+  for (const unsigned int n : {1u, 2u, 3u, 4u})
+    {
+      const std::string directory = "case-" + std::to_string(n) + "-results";
+      ParameterHandler  handler;
+      flotsam::Parameters::declare_parameters(handler);
+      handler.parse_input((source / ("case" + std::to_string(n) + ".prm")).string());
+      handler.parse_input_from_string(R"(
+        subsection simulation
+          set end time             = 3e-4
+          set output interval      = 3e-4
+          set diagnostics interval = 1e-4
+          set output directory     = )" + directory + R"(
+          set overwrite output     = true
+          set progress interval    = 0
+          set timer summary        = false
+        end
+        subsection time stepping
+          set initial time step = 1e-4
+          set maximum time step = 1e-4
+        end)");
+      flotsam::Parameters prm;
+      prm.parse_parameters(handler);
+      flotsam::run_simulation(prm, false);
+
+      const std::string case_name = "case " + std::to_string(n);
+      bool              files     = true;
+      for (const char *file : {"timeseries.csv", "layers.csv", "solution.pvd", "solution.xdmf",
+                               "particles.pvd", "particles.h5", "continuum_steps.csv"})
+        files = files && std::filesystem::exists(directory + "/" + file);
+      test::check_below(case_name + ": output files missing", files ? 0. : 1., 0.);
+
+      std::ifstream            csv(directory + "/timeseries.csv");
+      std::string              header_line, line, last;
+      std::getline(csv, header_line);
+      while (std::getline(csv, line))
+        last = line;
+      const auto header = split(header_line), row = split(last);
+      const auto value  = [&](const std::string &name) {
+        for (unsigned int k = 0; k < header.size() && k < row.size(); ++k)
+          if (header[k] == name)
+            return std::stod(row[k]);
+        return std::numeric_limits<double>::quiet_NaN();
+      };
+      std::vector<std::string> contract = {"time", "dt", "n_particles", "p_bottom_centre",
+                                           "pressure_drop", "medium_mass",
+                                           "mean_speed_medium", "bed_height", "eps_m_min",
+                                           "eps_m_max"};
+      for (const double rho : prm.particles.densities)
+        for (const std::string prefix : {"mean_height_", "fz_gd_", "fz_cd_", "fz_p_",
+                                         "fz_total_", "f_gd_mag_", "f_cd_mag_"})
+          contract.push_back(prefix + flotsam::diagnostics::class_suffix(rho));
+      unsigned int not_finite = 0;
+      for (const auto &name : contract)
+        if (!std::isfinite(value(name)))
+          ++not_finite;
+      test::check_relative(case_name + ": time of the last row [s]", value("time"), 3e-4,
+                           1e-9);
+      test::check_below(case_name + ": contract columns missing or not finite", not_finite,
+                        0.);
+      test::check_above(case_name + ": pressure drop [Pa]", value("pressure_drop"), 0.);
+      test::check_within(case_name + ": eps_m_max", value("eps_m_max"), 0.6, 0.01);
+    }
+  return test::exit_code();
+}
