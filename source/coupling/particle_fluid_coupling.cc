@@ -489,15 +489,15 @@ namespace flotsam::coupling
 
   template <int dim>
   void
-  ParticleFluidCoupling<dim>::deposit_volume(
-    const dem::ParticleState<dim>                            &state,
-    const unsigned int                                        n_local,
+  ParticleFluidCoupling<dim>::deposit_initial_volume(
+    const dem::DEMSolver<dim>                                &dem,
     typename continuum::TwoFluidSolver<dim>::ParticleSources &sources)
   {
     averages.clear();
-    for (unsigned int i = 0; i < n_local; ++i)
-      averages.push_back({state.position[i], 0., 0., Tensor<1, dim>(), Tensor<1, dim>()});
+    for (unsigned int i = 0; i < dem.n_local(); ++i)
+      averages.push_back({dem.positions()[i], 0., 0., Tensor<1, dim>(), Tensor<1, dim>()});
     deposit(sources);
+    sources.eps_p_old = sources.eps_p;
   }
 
   template <int dim>

@@ -84,17 +84,7 @@ namespace flotsam
     if (coupling)
       {
         dem->set_fluid_force_model(coupling.get());
-        // The particles are there from the start: no displacement source in
-        // the first step.
-        std::vector<double> mass;
-        for (const unsigned int c : dem->density_classes())
-          mass.push_back(dem->particle_mass(c));
-        auto &sources = continuum->particle_sources();
-        coupling->deposit_volume(dem::ParticleState<dim>{dem->positions(), dem->velocities(),
-                                                         mass, dem->density_classes(),
-                                                         dem->ids()},
-                                 dem->n_local(), sources);
-        sources.eps_p_old = sources.eps_p;
+        coupling->deposit_initial_volume(*dem, continuum->particle_sources());
       }
     proposed_dt = prm.control.initial_time_step;
 

@@ -56,14 +56,7 @@ namespace test
         prm.coupling, prm.fluid, prm.particles, *continuum);
       coupling->reinit();
       dem->set_fluid_force_model(coupling.get());
-      std::vector<double> mass;
-      for (const unsigned int c : dem->density_classes())
-        mass.push_back(dem->particle_mass(c));
-      auto &sources = continuum->particle_sources();
-      coupling->deposit_volume({dem->positions(), dem->velocities(), mass,
-                                dem->density_classes(), dem->ids()},
-                               dem->n_local(), sources);
-      sources.eps_p_old = sources.eps_p;
+      coupling->deposit_initial_volume(*dem, continuum->particle_sources());
     }
 
     // One step of dt (halved until the continuum accepts it).

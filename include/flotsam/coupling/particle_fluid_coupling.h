@@ -96,13 +96,12 @@ namespace flotsam::coupling
     // -sum K V D (u(x_i) - v_i) / t (t the slab thickness in 2D, 1 in 3D).
     void
     deposit(typename continuum::TwoFluidSolver<dim>::ParticleSources &sources) const;
-    // The volume only of the first n_local particles of state, at their
-    // current positions (no drag): for the start of a run, before any
-    // sub-cycle.
+    // The start of a run, before any sub-cycle: the particles' volume at
+    // their current positions (no drag), also as the old level, so that the
+    // first step has no displacement source (collective).
     void
-    deposit_volume(const dem::ParticleState<dim>                            &state,
-                   unsigned int                                              n_local,
-                   typename continuum::TwoFluidSolver<dim>::ParticleSources &sources);
+    deposit_initial_volume(const dem::DEMSolver<dim>                                &dem,
+                           typename continuum::TwoFluidSolver<dim>::ParticleSources &sources);
 
     // Per local particle (by id): the averaged forces of the last sub-cycle.
     const std::unordered_map<unsigned long long, ParticleFluidForces<dim>> &
