@@ -572,6 +572,8 @@ namespace flotsam::continuum
     // removes the checkerboard modes of equal-order pressure (a projection
     // stabilisation in the spirit of Rhie & Chow 1983 and Codina 2000).
     const Vector  nodal_grad_p = nodal_gradient(p);
+    const double  eps_p_interval =
+      sources.eps_p_interval > 0. ? sources.eps_p_interval : dt;
     const double *p_l = local_values(p), *e_l = local_values(eps_m),
                  *ep_l = local_values(sources.eps_p),
                  *ep_old_l = local_values(sources.eps_p_old),
@@ -625,7 +627,7 @@ namespace flotsam::continuum
               // -div(eps_p u_p) = d eps_p/dt (MODEL.md's (M6) has the
               // opposite sign; tests/continuum/particle_displacement).
               const double         source =
-                (ep_q[q] - ep_old_q[q]) / dt +
+                (ep_q[q] - ep_old_q[q]) / eps_p_interval +
                 (manufactured ? manufactured_source(cell, q)[n_velocity_components] : 0.);
               const double         JxW    = fv_s.JxW(q);
               for (unsigned int i = 0; i < n_s; ++i)

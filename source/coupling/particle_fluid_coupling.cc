@@ -312,6 +312,7 @@ namespace flotsam::coupling
   void
   ParticleFluidCoupling<dim>::begin_sub_cycle()
   {
+    n_evaluations = 0;
     for (auto &r : records)
       {
         r.second.sums = Accumulator();
@@ -328,6 +329,7 @@ namespace flotsam::coupling
   {
     const double d_p = particles.diameter, V = particle_volume;
     const double eps_g_star = fluid.packed_void_fraction();
+    ++n_evaluations;
     // The state holds the ghost particles after the local ones.
     for (unsigned int i = 0; i < forces.coefficient.size(); ++i)
       {
@@ -366,8 +368,10 @@ namespace flotsam::coupling
 
   template <int dim>
   void
-  ParticleFluidCoupling<dim>::end_sub_cycle()
+  ParticleFluidCoupling<dim>::end_sub_cycle(const double span)
   {
+    span_of_cycle_before = span_of_last_cycle;
+    span_of_last_cycle   = span;
     averages.clear();
     forces_of_last_cycle.clear();
     for (auto it = records.begin(); it != records.end();)
@@ -378,12 +382,15 @@ namespace flotsam::coupling
             it = records.erase(it);
             continue;
           }
-        const double w = 1. / s.n_samples;
-        averages.push_back({Point<dim>(w * s.position), w * s.coefficient_gas,
-                            w * s.coefficient_medium, w * s.gas_drag,
-                            w * s.medium_drag});
+        // Means over the samples on this rank, and the share of the cycle.
+        const double w        = 1. / s.n_samples;
+        const double presence = std::min(1., double(s.n_samples) / n_evaluations);
+        averages.push_back({presence, Point<dim>(w * s.position),
+                            presence * w * s.coefficient_gas,
+                            presence * w * s.coefficient_medium,
+                            presence * w * s.gas_drag, presence * w * s.medium_drag});
         forces_of_last_cycle[it->first] = {s.density_class, w * s.gas_drag,
-                                           w * s.medium_drag, w * s.pressure};
+                                           w * s.medium_drag, w * s.pressure, presence};
         ++it;
       }
   }
@@ -456,7 +463,7 @@ namespace flotsam::coupling
             const Node  &n = nodes[near[k]];
             const double K = weights[k] / depth;
             s_index.push_back(n.scalar_dof);
-            s_eps.push_back(K * particle_volume);
+            s_eps.push_back(K * a.presence * particle_volume);
             s_cg.push_back(K * a.coefficient_gas);
             s_cm.push_back(K * a.coefficient_medium);
             for (unsigned int d = 0; d < dim; ++d)
@@ -485,6 +492,7 @@ namespace flotsam::coupling
     sources.drag_coefficient_gas    = coefficient_gas;
     sources.drag_coefficient_medium = coefficient_medium;
     sources.drag_force              = force;
+    sources.eps_p_interval          = 0.5 * (span_of_cycle_before + span_of_last_cycle);
   }
 
   template <int dim>
@@ -495,7 +503,19 @@ namespace flotsam::coupling
   {
     averages.clear();
     for (unsigned int i = 0; i < dem.n_local(); ++i)
-      averages.push_back({dem.positions()[i], 0., 0., Tensor<1, dim>(), Tensor<1, dim>()});
+      averages.push_back(
+        {1., dem.positions()[i], 0., 0., Tensor<1, dim>(), Tensor<1, dim>()});
+    span_of_last_cycle = span_of_cycle_before = 0.;
+    deposit(sources);
+    sources.eps_p_old = sources.eps_p;
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::redeposit_after_mesh_change(
+    typename continuum::TwoFluidSolver<dim>::ParticleSources &sources)
+  {
+    reinit();
     deposit(sources);
     sources.eps_p_old = sources.eps_p;
   }

@@ -222,7 +222,7 @@ namespace flotsam::dem
   DEMSolver<dim>::set_fluid_force_model(FluidForceModel<dim> *model)
   {
     fluid_model        = model;
-    fluid_forces_stale = force_lacks_fluid_part = true;
+    fluid_forces_stale = true;
   }
 
   // Cells whose particles may touch those of a given cell: all cells within
@@ -351,7 +351,7 @@ namespace flotsam::dem
     if (Utilities::MPI::sum(n_inserted, tria.get_communicator()) != seeds.size())
       throw InputError("particles", "a particle position lies outside the mesh");
     rebuild_neighbour_lists();
-    fluid_forces_stale = force_lacks_fluid_part = true;
+    fluid_forces_stale = true;
   }
 
   // Particles outside the box (only the open top can be crossed
@@ -731,8 +731,6 @@ namespace flotsam::dem
       {
         Tensor<1, dim>      f = mass[i] * gravity;
         RotationVector<dim> t;
-        if (fluid_model != nullptr)
-          f += fluid_forces.explicit_part[i];
         for (unsigned int k = neighbour_begin[i]; k < neighbour_begin[i + 1]; ++k)
           {
             const unsigned int   j     = neighbour[k];
@@ -790,6 +788,9 @@ namespace flotsam::dem
   }
 
   // Half a velocity-Verlet kick; the fluid drag coefficient is implicit.
+  // The fluid forces are kept apart from force[] (contacts and gravity), so
+  // that the first kick after the fields changed already feels the new
+  // fields' explicit part (the pressure force) too.
   template <int dim>
   void
   DEMSolver<dim>::kick(const double h)
@@ -800,7 +801,7 @@ namespace flotsam::dem
         if (fluid_model != nullptr)
           {
             const double a = 0.5 * h * fluid_forces.coefficient[i] * inv_m;
-            v[i] = (v[i] + 0.5 * h * inv_m * force[i] +
+            v[i] = (v[i] + 0.5 * h * inv_m * (force[i] + fluid_forces.explicit_part[i]) +
                     a * fluid_forces.fluid_velocity[i]) /
                    (1. + a);
           }
@@ -848,10 +849,7 @@ namespace flotsam::dem
     if (fluid_model != nullptr && fluid_forces_stale)
       {
         evaluate_fluid_forces();
-        if (force_lacks_fluid_part)
-          for (unsigned int i = 0; i < n_local_particles; ++i)
-            force[i] += fluid_forces.explicit_part[i];
-        fluid_forces_stale = force_lacks_fluid_part = false;
+        fluid_forces_stale = false;
       }
     for (unsigned long long s = 0; s < n; ++s)
       step(h);

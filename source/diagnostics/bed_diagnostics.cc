@@ -101,18 +101,21 @@ namespace flotsam::diagnostics
   {
     const auto        &densities = dem.parameters().densities;
     const unsigned int nc        = densities.size();
-    // Per class: count, then the six sums.
+    // Per class: count, then the six sums, each particle weighted by its
+    // share of the sub-cycle on this rank (a particle that changed rank is
+    // reported by both).
     std::vector<double> sums(7 * nc, 0.);
     for (const auto &[id, f] : coupling.particle_forces())
       {
-        double *s = &sums[7 * f.density_class];
-        s[0] += 1.;
-        s[1] += f.gas_drag[dim - 1];
-        s[2] += f.medium_drag[dim - 1];
-        s[3] += f.pressure[dim - 1];
-        s[4] += f.gas_drag[dim - 1] + f.medium_drag[dim - 1] + f.pressure[dim - 1];
-        s[5] += f.gas_drag.norm();
-        s[6] += f.medium_drag.norm();
+        double      *s = &sums[7 * f.density_class];
+        const double w = f.presence;
+        s[0] += w;
+        s[1] += w * f.gas_drag[dim - 1];
+        s[2] += w * f.medium_drag[dim - 1];
+        s[3] += w * f.pressure[dim - 1];
+        s[4] += w * (f.gas_drag[dim - 1] + f.medium_drag[dim - 1] + f.pressure[dim - 1]);
+        s[5] += w * f.gas_drag.norm();
+        s[6] += w * f.medium_drag.norm();
       }
     std::vector<double> global(sums.size());
     Utilities::MPI::sum(sums, dem.communicator(), global);

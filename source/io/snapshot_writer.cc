@@ -9,7 +9,6 @@
 
 #include <deal.II/numerics/data_out.h>
 
-#include <deal.II/particles/data_out.h>
 #include <deal.II/particles/particle_handler.h>
 
 #include <flotsam/dem/particle_property.h>
@@ -21,6 +20,74 @@
 namespace flotsam::io
 {
   using namespace dealii;
+
+  namespace
+  {
+    // One point patch per particle: id, diameter, density, class, then
+    // velocity, angular velocity, contact+gravity force, torque and the three
+    // fluid forces as 3-vectors (the fluid forces' third component is 0 in 2D).
+    template <int dim>
+    class ParticlePatches : public DataOutInterface<0, dim>
+    {
+    public:
+      void
+      add(const Point<dim> &location, const std::vector<float> &values)
+      {
+        AssertDimension(values.size(), get_dataset_names().size());
+        DataOutBase::Patch<0, dim> patch;
+        patch.vertices[0] = location;
+        patch.patch_index = patches.size();
+        patch.data.reinit(values.size(), 1);
+        for (unsigned int c = 0; c < values.size(); ++c)
+          patch.data(c, 0) = values[c];
+        patches.push_back(std::move(patch));
+      }
+
+    private:
+      static constexpr unsigned int n_scalars = 4;
+      static inline const std::vector<std::string> vector_names = {
+        "velocity", "angular_velocity", "force", "torque", "gas_drag", "medium_drag",
+        "pressure_force"};
+
+      const std::vector<DataOutBase::Patch<0, dim>> &
+      get_patches() const override
+      {
+        return patches;
+      }
+
+      std::vector<std::string>
+      get_dataset_names() const override
+      {
+        std::vector<std::string> names = {"id", "diameter", "density", "density_class"};
+        for (const auto &name : vector_names)
+          names.insert(names.end(), 3, name);
+        return names;
+      }
+
+      std::vector<
+        std::tuple<unsigned int,
+                   unsigned int,
+                   std::string,
+                   DataComponentInterpretation::DataComponentInterpretation>>
+      get_nonscalar_data_ranges() const override
+      {
+        std::vector<
+          std::tuple<unsigned int,
+                     unsigned int,
+                     std::string,
+                     DataComponentInterpretation::DataComponentInterpretation>>
+          ranges;
+        for (unsigned int v = 0; v < vector_names.size(); ++v)
+          ranges.emplace_back(n_scalars + 3 * v,
+                              n_scalars + 3 * v + 2,
+                              vector_names[v],
+                              DataComponentInterpretation::component_is_part_of_vector);
+        return ranges;
+      }
+
+      std::vector<DataOutBase::Patch<0, dim>> patches;
+    };
+  } // namespace
 
   template <int dim>
   SnapshotWriter<dim>::SnapshotWriter(const std::string &directory,
@@ -113,30 +180,27 @@ namespace flotsam::io
     const MPI_Comm comm = tria.get_communicator();
     using namespace dem::property;
 
-    // deal.II wants a name for every property slot; the contact-history
-    // slots are written too, as plain numbers.
-    const unsigned int       n_slots = n_properties_with_history<dim>;
-    std::vector<std::string> names(n_slots);
-    for (unsigned int k = n_properties; k < n_slots; ++k)
-      names[k] = "contact_history_" + std::to_string(k - n_properties);
-    std::vector<DataComponentInterpretation::DataComponentInterpretation>
-      interpretation(n_slots, DataComponentInterpretation::component_is_scalar);
-    names[diameter]      = "diameter";
-    names[density]       = "density";
-    names[density_class] = "density_class";
-    for (const auto &[first, name] :
-         {std::pair<unsigned int, std::string>{velocity_x, "velocity"},
-          {angular_velocity_x, "angular_velocity"},
-          {force_x, "force"},
-          {torque_x, "torque"}})
-      for (unsigned int d = 0; d < 3; ++d)
-        {
-          names[first + d] = name;
-          interpretation[first + d] =
-            DataComponentInterpretation::component_is_part_of_vector;
-        }
-    Particles::DataOut<dim, dim> particle_out;
-    particle_out.build_patches(particles, names, interpretation);
+    // The fluid forces live in the coupling, not in the particle properties,
+    // so the VTU patches are built here instead of by Particles::DataOut.
+    ParticlePatches<dim> particle_out;
+    for (const auto &p : particles)
+      {
+        const auto                    props = p.get_properties();
+        std::array<Tensor<1, dim>, 3> fluid{};
+        if (fluid_forces)
+          fluid_forces(p.get_id(), fluid);
+        std::vector<float> values = {float(p.get_id()),
+                                     float(props[diameter]),
+                                     float(props[density]),
+                                     float(props[density_class])};
+        for (const unsigned int first : {velocity_x, angular_velocity_x, force_x, torque_x})
+          for (unsigned int d = 0; d < 3; ++d)
+            values.push_back(props[first + d]);
+        for (const auto &part : fluid)
+          for (unsigned int d = 0; d < 3; ++d)
+            values.push_back(d < dim ? part[d] : 0.);
+        particle_out.add(p.get_location(), values);
+      }
     const std::string vtu = particle_out.write_vtu_with_pvtu_record(
       directory + "/", "particles", counter, comm, 5);
     particle_records.emplace_back(time, vtu);

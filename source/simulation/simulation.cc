@@ -257,7 +257,7 @@ namespace flotsam
     if (!coupling)
       return;
     TimerOutput::Scope t(timer, "coupling");
-    coupling->end_sub_cycle();
+    coupling->end_sub_cycle(last_dt);
     coupling->deposit(continuum->particle_sources());
   }
 
@@ -270,14 +270,7 @@ namespace flotsam
     TimerOutput::Scope t(timer, "mesh adaptation");
     adapt_mesh(tria, *dem, continuum.get(), prm.adaptation);
     if (coupling)
-      {
-        // The sources of the last sub-cycle onto the new mesh; the volume
-        // fraction of the particles did not change over the adaptation.
-        coupling->reinit();
-        auto &sources = continuum->particle_sources();
-        coupling->deposit(sources);
-        sources.eps_p_old = sources.eps_p;
-      }
+      coupling->redeposit_after_mesh_change(continuum->particle_sources());
   }
 
   template <int dim>

@@ -17,22 +17,7 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const double y0 = 0.07, T = 1.;
   test::CoupledBed<2> bed(
-    R"(
-    subsection simulation
-      set dimension = 2
-    end
-    subsection geometry
-      set width  = 0.1
-      set height = 0.3
-      set cells  = 10, 30
-    end
-    subsection gas
-      set inlet superficial velocity = 0.08
-    end
-    subsection medium
-      set initial bed height      = 0.15
-      set initial volume fraction = 0.5
-    end
+    test::gently_fluidized_column + R"(
     subsection particles
       set diameter           = 6.7e-3
       set densities          = 1400, 3500

@@ -10,12 +10,63 @@
 
 #include "../continuum/continuum_test_tools.h"
 
+#include <fstream>
 #include <functional>
+#include <map>
 #include <memory>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace test
 {
+  // A gently fluidized column for the rise-and-sink tests: 4200 kg/m^3
+  // medium at eps_m = 0.5 (an emulsion of about 2100 kg/m^3), 0.15 m deep
+  // in a 0.1 m x 0.3 m box of 10 mm cells, air at 0.08 m/s.
+  inline const std::string gently_fluidized_column = R"(
+    subsection simulation
+      set dimension = 2
+    end
+    subsection geometry
+      set width  = 0.1
+      set height = 0.3
+      set cells  = 10, 30
+    end
+    subsection gas
+      set inlet superficial velocity = 0.08
+    end
+    subsection medium
+      set initial bed height      = 0.15
+      set initial volume fraction = 0.5
+    end
+  )";
+
+  // The rows of a timeseries.csv, each by column name.
+  inline std::vector<std::map<std::string, double>>
+  read_rows(const std::string &csv_file)
+  {
+    const auto split = [](const std::string &line) {
+      std::vector<std::string> fields;
+      std::stringstream        s(line);
+      for (std::string f; std::getline(s, f, ',');)
+        fields.push_back(f);
+      return fields;
+    };
+    std::ifstream csv(csv_file);
+    std::string   line;
+    std::getline(csv, line);
+    const auto                                 header = split(line);
+    std::vector<std::map<std::string, double>> rows;
+    while (std::getline(csv, line))
+      {
+        const auto fields = split(line);
+        auto      &row    = rows.emplace_back();
+        for (unsigned int k = 0; k < header.size() && k < fields.size(); ++k)
+          row[header[k]] = std::stod(fields[k]);
+      }
+    return rows;
+  }
+
   template <int dim>
   struct CoupledBed
   {
@@ -74,7 +125,7 @@ namespace test
       coupling->begin_sub_cycle();
       dem->fluid_fields_changed();
       dem->advance_to(time + dt);
-      coupling->end_sub_cycle();
+      coupling->end_sub_cycle(dt);
       coupling->deposit(continuum->particle_sources());
       time += dt;
       return dt;

@@ -3,31 +3,21 @@
 // coupled, and writes the output contract of CASES.md. Checked per case:
 // the files exist, timeseries.csv has every contract column, and in its
 // last row the continuum and fluid-force columns are finite (the coupling
-// acted), the pressure drop is positive and eps_m stays in [0, 0.61].
+// acted), the pressure drop is positive and eps_m stays in [0, 0.61]; the
+// particle output (VTU and HDF5) carries the three fluid forces per particle,
+// and the gas drag and pressure force on the particles are not zero.
 
+#include <deal.II/base/hdf5.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <flotsam/simulation/simulation.h>
 
-#include "../continuum/continuum_test_tools.h"
+#include "coupling_test_tools.h"
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-namespace
-{
-  std::vector<std::string>
-  split(const std::string &line)
-  {
-    std::vector<std::string> fields;
-    std::stringstream        s(line);
-    for (std::string f; std::getline(s, f, ',');)
-      fields.push_back(f);
-    return fields;
-  }
-} // namespace
+#include <iterator>
 
 int
 main(int argc, char **argv)
@@ -67,17 +57,11 @@ main(int argc, char **argv)
         files = files && std::filesystem::exists(directory + "/" + file);
       test::check_below(case_name + ": output files missing", files ? 0. : 1., 0.);
 
-      std::ifstream            csv(directory + "/timeseries.csv");
-      std::string              header_line, line, last;
-      std::getline(csv, header_line);
-      while (std::getline(csv, line))
-        last = line;
-      const auto header = split(header_line), row = split(last);
-      const auto value  = [&](const std::string &name) {
-        for (unsigned int k = 0; k < header.size() && k < row.size(); ++k)
-          if (header[k] == name)
-            return std::stod(row[k]);
-        return std::numeric_limits<double>::quiet_NaN();
+      const auto last  = test::read_rows(directory + "/timeseries.csv").back();
+      const auto value = [&](const std::string &name) {
+        const auto column = last.find(name);
+        return column == last.end() ? std::numeric_limits<double>::quiet_NaN() :
+                                      column->second;
       };
       std::vector<std::string> contract = {"time", "dt", "n_particles", "p_bottom_centre",
                                            "pressure_drop", "medium_mass",
@@ -97,6 +81,27 @@ main(int argc, char **argv)
                         0.);
       test::check_above(case_name + ": pressure drop [Pa]", value("pressure_drop"), 0.);
       test::check_within(case_name + ": eps_m_max", value("eps_m_max"), 0.6, 0.01);
+
+      std::ifstream      vtu(directory + "/particles_00001.0.vtu");
+      const std::string  vtu_text((std::istreambuf_iterator<char>(vtu)),
+                                 std::istreambuf_iterator<char>());
+      unsigned int       missing_in_vtu = 0;
+      HDF5::File         h5(directory + "/particles.h5", HDF5::File::FileAccessMode::open);
+      auto               snapshot = h5.open_group("snapshot_00001");
+      for (const std::string force : {"gas_drag", "medium_drag", "pressure_force"})
+        {
+          if (vtu_text.find("Name=\"" + force + "\"") == std::string::npos)
+            ++missing_in_vtu;
+          if (force == "medium_drag")
+            continue; // the particles still fall through the freeboard
+          double sum_of_magnitudes = 0.;
+          for (const double f : snapshot.open_dataset(force).read<std::vector<double>>())
+            sum_of_magnitudes += std::abs(f);
+          test::check_above(case_name + ": sum of |" + force + "| in particles.h5 [N]",
+                            sum_of_magnitudes, 1e-12);
+        }
+      test::check_below(case_name + ": fluid forces missing in the particle VTU",
+                        missing_in_vtu, 0.);
     }
   return test::exit_code();
 }

@@ -146,6 +146,11 @@ namespace flotsam::continuum
       Vector drag_coefficient_gas;  // scalar layout, A = sum K V D [kg/(m^3 s)]
       Vector drag_coefficient_medium;
       Vector drag_force;            // velocity layout [N/m^3]
+      // The time over which eps_p changed from eps_p_old [s]: the rate of
+      // change is a property of the particles' motion, not of the length
+      // of the step that uses it (a retried, shorter step must not see a
+      // larger displacement source). 0: the step's own length.
+      double eps_p_interval = 0.;
     };
     ParticleSources &
     particle_sources();

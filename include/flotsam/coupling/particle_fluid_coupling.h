@@ -41,7 +41,10 @@ namespace flotsam::coupling
   struct ParticleFluidForces
   {
     unsigned int   density_class = 0;
-    Tensor<1, dim> gas_drag, medium_drag, pressure;
+    Tensor<1, dim> gas_drag, medium_drag, pressure; // means while on this rank
+    // The share of the sub-cycle the particle spent on this rank: 1, or
+    // less if it changed rank in the middle (then both ranks report it).
+    double presence = 1.;
   };
 
   // The bridge between the DEM and the continua (ARCHITECTURE.md): the
@@ -85,15 +88,17 @@ namespace flotsam::coupling
     evaluate(const dem::ParticleState<dim> &state,
              dem::FluidForces<dim>         &forces) override;
 
-    // The sub-cycle is over: its averages become the particle forces and
-    // the sources that deposit() spreads.
+    // The sub-cycle, of length span [s], is over: its averages become the
+    // particle forces and the sources that deposit() spreads.
     void
-    end_sub_cycle();
+    end_sub_cycle(double span);
 
     // The averages of the last sub-cycle onto the nodes (collective): eps_p,
     // the implicit drag coefficients sum K V D / t and the drag force of the
     // particles on each continuum at the fields of the sub-cycle,
     // -sum K V D (u(x_i) - v_i) / t (t the slab thickness in 2D, 1 in 3D).
+    // Also the time between the centres of the last two averaging windows,
+    // over which eps_p changed from its old level.
     void
     deposit(typename continuum::TwoFluidSolver<dim>::ParticleSources &sources) const;
     // The start of a run, before any sub-cycle: the particles' volume at
@@ -102,6 +107,15 @@ namespace flotsam::coupling
     void
     deposit_initial_volume(const dem::DEMSolver<dim>                                &dem,
                            typename continuum::TwoFluidSolver<dim>::ParticleSources &sources);
+
+    // After a mesh change: reinit() and the last sub-cycle's sources onto the
+    // new mesh, also as the old level, since the particles' volume fraction
+    // did not change over the adaptation (collective). The averages hold the
+    // particles' positions, so a rank deposits what it averaged even if the
+    // repartition moved the particle to another rank.
+    void
+    redeposit_after_mesh_change(
+      typename continuum::TwoFluidSolver<dim>::ParticleSources &sources);
 
     // Per local particle (by id): the averaged forces of the last sub-cycle.
     const std::unordered_map<unsigned long long, ParticleFluidForces<dim>> &
@@ -208,11 +222,20 @@ namespace flotsam::coupling
     // The averages of the last sub-cycle, per local particle.
     struct Average
     {
+      // The share of the sub-cycle the particle was sampled on this rank:
+      // a particle that changed rank in the middle is deposited by both,
+      // each with its share (else its volume would count twice).
+      double         presence;
       Point<dim>     position;
       double         coefficient_gas, coefficient_medium; // V D [kg/s]
       Tensor<1, dim> gas_drag, medium_drag;              // on the particle [N]
     };
     std::vector<Average> averages;
+    // The lengths of the last two sub-cycles (0 for the instantaneous
+    // deposit at the start) [s].
+    double span_of_last_cycle = 0., span_of_cycle_before = 0.;
+    // evaluate() calls in this sub-cycle: the same on every rank.
+    unsigned int n_evaluations = 0;
     std::unordered_map<unsigned long long, ParticleFluidForces<dim>> forces_of_last_cycle;
     std::unique_ptr<dealii::GridTools::Cache<dim, dim>> grid_cache;
     // Hanging nodes of the scalar and velocity layouts.

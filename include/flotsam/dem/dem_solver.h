@@ -116,9 +116,7 @@ namespace flotsam::dem
     void
     set_fluid_force_model(FluidForceModel<dim> *model);
     // The fields behind the fluid forces changed (the continuum advanced):
-    // the next sub-cycle starts with a fresh evaluation. (Its first half
-    // kick still carries the explicit part of the last evaluation, which the
-    // force array holds through re-sorts.)
+    // the next sub-cycle starts with a fresh evaluation.
     void
     fluid_fields_changed()
     {
@@ -286,11 +284,9 @@ namespace flotsam::dem
     unsigned int       removed_count   = 0;
     unsigned int       history_overflow_count = 0;
     bool               handler_in_sync = true;
-    // The fluid-force arrays do not match the particle order (after a
-    // re-sort outside step()), and the stored forces lack the fluid's
-    // explicit part (after insertion or a new model).
+    // The fluid-force arrays do not match the fields (after they changed)
+    // or the particle order (after a re-sort outside step()).
     bool               fluid_forces_stale     = false;
-    bool               force_lacks_fluid_part = false;
 
     // Per class (pair) damping coefficients eta_n.
     std::vector<double> eta_pair, eta_wall, class_mass, class_inertia;

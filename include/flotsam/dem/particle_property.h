@@ -20,7 +20,7 @@ namespace flotsam::dem
       angular_velocity_x,
       angular_velocity_y,
       angular_velocity_z,
-      force_x, // total force of the last DEM step, for velocity Verlet
+      force_x, // contact and gravity force of the last DEM step, for velocity Verlet
       force_y,
       force_z,
       torque_x,

@@ -32,7 +32,7 @@ namespace flotsam::io
   // Snapshots for ParaView and for scripts: fields on the mesh as
   // solution.pvd (VTU) and solution.xdmf (HDF5), particles as particles.pvd
   // (VTU) and particles.h5 (one group per snapshot with id, density class,
-  // position, velocity, force).
+  // position, velocity, force), both with the three fluid forces.
   template <int dim>
   class SnapshotWriter
   {
