@@ -798,6 +798,58 @@ namespace flotsam::continuum
     return defect;
   }
 
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::prepare_for_checkpoint()
+  {
+    transfer_s = std::make_unique<Transfer>(dof_scalar);
+    transfer_v = std::make_unique<Transfer>(dof_velocity);
+    transfer_s->prepare_for_serialization(std::vector<const Vector *>{
+      &eps_m, &p, &theta, &p_kinetic, &sources.eps_p, &sources.eps_p_old,
+      &sources.drag_coefficient_gas, &sources.drag_coefficient_medium});
+    transfer_v->prepare_for_serialization(
+      std::vector<const Vector *>{&u, &sources.drag_force});
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::checkpoint_written()
+  {
+    transfer_s.reset();
+    transfer_v.reset();
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::resume_from_checkpoint()
+  {
+    std::vector<Vector> s(8, Vector(owned_s, comm));
+    std::vector<Vector> v(2, Vector(owned_v, comm));
+    std::vector<Vector *> scalars, velocities;
+    for (auto &x : s)
+      scalars.push_back(&x);
+    for (auto &x : v)
+      velocities.push_back(&x);
+    // In the order of prepare_for_checkpoint(), after the DEM's particles.
+    Transfer(dof_scalar).deserialize(scalars);
+    Transfer(dof_velocity).deserialize(velocities);
+    // The values come back as they were saved, constrained nodes included:
+    // the inlet's gas velocity, say, is a constraint of the step to come,
+    // not of the state that was saved.
+    eps_m     = s[0];
+    p         = s[1];
+    theta     = s[2];
+    p_kinetic = s[3];
+    u         = v[0];
+    accept_new_state();
+    // The sources as the coupling left them.
+    sources.eps_p                   = s[4];
+    sources.eps_p_old               = s[5];
+    sources.drag_coefficient_gas    = s[6];
+    sources.drag_coefficient_medium = s[7];
+    sources.drag_force              = v[1];
+  }
+
   template class TwoFluidSolver<2>;
   template class TwoFluidSolver<3>;
 } // namespace flotsam::continuum

@@ -39,6 +39,20 @@ namespace flotsam
     prm.declare_entry("gravity", "9.81", Double(0.),
                       "Magnitude of gravity, acting in -y (2D) or -z (3D) "
                       "[m/s^2].");
+    prm.declare_entry("checkpoint interval", "0", Double(0.),
+                      "Simulated time between checkpoints in "
+                      "<output directory>/checkpoint [s]; 0: none on this "
+                      "account. A run that writes checkpoints also writes "
+                      "one at its end.");
+    prm.declare_entry("checkpoint wall interval", "0", Double(0.),
+                      "Wall time between checkpoints [s]; 0: none on this "
+                      "account. Only the latest checkpoint is kept.");
+    prm.declare_entry("resume", "false", Bool(),
+                      "Continue the run whose checkpoint is in the output "
+                      "directory, up to 'end time': the results of the "
+                      "earlier run are kept up to the checkpoint and "
+                      "continued. Everything but the times, intervals and "
+                      "output settings must be as in the earlier run [-].");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -78,6 +92,9 @@ namespace flotsam
     timer_summary          = prm.get_bool("timer summary");
     echo_timeseries        = prm.get_bool("echo diagnostics");
     gravity_magnitude      = prm.get_double("gravity");
+    checkpoint_interval      = prm.get_double("checkpoint interval");
+    checkpoint_interval_wall = prm.get_double("checkpoint wall interval");
+    resume                   = prm.get_bool("resume");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");

@@ -604,6 +604,36 @@ namespace flotsam::dem
     sort_into_cells();
   }
 
+  template <int dim>
+  void
+  DEMSolver<dim>::prepare_for_checkpoint()
+  {
+    prepare_for_mesh_change();
+    // The checkpoint holds the sum over the ranks; rank 0 carries it on.
+    const unsigned int overflows = n_history_overflows();
+    history_overflow_count =
+      Utilities::MPI::this_mpi_process(tria.get_communicator()) == 0 ? overflows : 0;
+    handler->prepare_for_serialization();
+  }
+
+  template <int dim>
+  void
+  DEMSolver<dim>::continue_after_checkpoint()
+  {
+    reinit_after_mesh_change();
+  }
+
+  template <int dim>
+  void
+  DEMSolver<dim>::resume_from_checkpoint()
+  {
+    if (Utilities::MPI::this_mpi_process(tria.get_communicator()) != 0)
+      history_overflow_count = 0;
+    handler->deserialize();
+    handler_in_sync = true;
+    reinit_after_mesh_change();
+  }
+
   // deal.II 9.4 can drop a particle whose reference coordinates round to just
   // outside every cell (e.g. exactly on a face): never silently.
   template <int dim>

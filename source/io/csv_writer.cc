@@ -2,6 +2,7 @@
 #include <flotsam/io/csv_writer.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <algorithm>
 
@@ -17,6 +18,29 @@ namespace flotsam::io
       out << (c ? "," : "") << column_names[c];
     out << '\n' << std::setprecision(10);
     out.flush();
+  }
+
+  CSVWriter::CSVWriter(const std::string       &filename,
+                       std::vector<std::string> columns,
+                       const std::uintmax_t     size)
+    : column_names(std::move(columns))
+  {
+    std::error_code error;
+    if (std::filesystem::file_size(filename, error) < size || error)
+      throw RunError("cannot resume '" + filename +
+                     "': it is shorter than at the checkpoint");
+    std::filesystem::resize_file(filename, size);
+    out.open(filename, std::ios::app);
+    if (!out)
+      throw RunError("cannot open '" + filename + "' for writing");
+    out << std::setprecision(10);
+  }
+
+  std::uintmax_t
+  CSVWriter::bytes_written()
+  {
+    out.flush();
+    return static_cast<std::uintmax_t>(out.tellp());
   }
 
   void

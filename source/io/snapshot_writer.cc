@@ -14,7 +14,12 @@
 #include <flotsam/dem/particle_property.h>
 #include <flotsam/io/snapshot_writer.h>
 
+#include <flotsam/core/input_error.h>
+
+#include <hdf5.h>
+
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 namespace flotsam::io
@@ -262,6 +267,26 @@ namespace flotsam::io
         auto dataset = group.create_dataset<double>(dataset_names[c], dims);
         dataset.write(columns[c]);
       }
+  }
+
+  template <int dim>
+  void
+  SnapshotWriter<dim>::discard_snapshots_after_checkpoint() const
+  {
+    const std::string filename = directory + "/particles.h5";
+    if (!std::filesystem::exists(filename))
+      return;
+    const hid_t file = H5Fopen(filename.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    if (file < 0)
+      throw RunError("cannot open '" + filename + "' to resume");
+    for (unsigned int k = counter;; ++k)
+      {
+        const std::string group = "snapshot_" + Utilities::int_to_string(k, 5);
+        if (H5Lexists(file, group.c_str(), H5P_DEFAULT) <= 0)
+          break;
+        H5Ldelete(file, group.c_str(), H5P_DEFAULT);
+      }
+    H5Fclose(file);
   }
 
   template class SnapshotWriter<2>;

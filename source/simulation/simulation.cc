@@ -5,6 +5,12 @@
 
 #include <deal.II/numerics/data_out.h>
 
+#include <boost/archive/text_iarchive.hpp>
+#include <boost/archive/text_oarchive.hpp>
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/utility.hpp>
+#include <boost/serialization/vector.hpp>
+
 #include <flotsam/core/input_error.h>
 #include <flotsam/simulation/mesh_adaptation.h>
 #include <flotsam/simulation/simulation.h>
@@ -13,6 +19,7 @@
 #include <chrono>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <numeric>
 #include <sstream>
@@ -38,6 +45,67 @@ namespace flotsam
     {
       return n * interval;
     }
+
+    // The latest complete checkpoint; a new one is written beside it and
+    // takes its place only when complete, so that a run killed while
+    // writing still has the previous one.
+    std::filesystem::path
+    checkpoint_directory(const std::string &output_directory)
+    {
+      return std::filesystem::path(output_directory) / "checkpoint";
+    }
+
+    // The one to resume from: a run killed between removing the old
+    // checkpoint and renaming the new one left only the new one, complete
+    // once its summary.txt is there.
+    std::filesystem::path
+    checkpoint_to_resume(const std::string &output_directory)
+    {
+      const auto kept  = checkpoint_directory(output_directory);
+      const auto fresh = std::filesystem::path(kept.string() + ".new");
+      if (!std::filesystem::exists(kept / "summary.txt") &&
+          std::filesystem::exists(fresh / "summary.txt"))
+        return fresh;
+      return kept;
+    }
+
+    // What a resumed run must agree with; also for the user to read.
+    struct CheckpointSummary
+    {
+      unsigned int dimension = 0;
+      unsigned int coarse_cells = 0;
+
+      void
+      write(const std::filesystem::path &file, const double time,
+            const unsigned int step, const unsigned int n_particles,
+            const unsigned int n_ranks) const
+      {
+        std::ofstream out(file);
+        out << std::setprecision(17) << "dimension " << dimension << "\n"
+            << "coarse_cells " << coarse_cells << "\n"
+            << "time " << time << "\n"
+            << "step " << step << "\n"
+            << "particles " << n_particles << "\n"
+            << "ranks " << n_ranks << "\n";
+      }
+
+      static CheckpointSummary
+      read(const std::filesystem::path &file)
+      {
+        std::ifstream     in(file);
+        CheckpointSummary s;
+        std::string       key;
+        double            value;
+        while (in >> key >> value)
+          {
+            if (key == "dimension")
+              s.dimension = value;
+            else if (key == "coarse_cells")
+              s.coarse_cells = value;
+          }
+        return s;
+      }
+    };
   } // namespace
 
   template <int dim>
@@ -59,6 +127,8 @@ namespace flotsam
   {
     TimerOutput::Scope t(timer, "setup");
     prm.geometry.create_mesh(tria);
+    if (prm.control.resume)
+      load_checkpoint_mesh();
     dem = std::make_unique<dem::DEMSolver<dim>>(
       tria, mapping, prm.geometry, prm.particles,
       prm.control.template gravity<dim>(), prm.control.dem_steps_per_collision);
@@ -80,13 +150,22 @@ namespace flotsam
             clearance = coupling->kernel_radius();
           }
       }
-    dem->insert_random_particles(clearance);
+    snapshots = std::make_unique<io::SnapshotWriter<dim>>(
+      prm.control.output_directory, prm.particles.slab_thickness);
+    layers = std::make_unique<diagnostics::LayerStatistics<dim>>(prm.layers,
+                                                                 prm.particles);
+    if (prm.control.resume)
+      resume_from_checkpoint();
+    else
+      dem->insert_random_particles(clearance);
     if (coupling)
       {
         dem->set_fluid_force_model(coupling.get());
-        coupling->deposit_initial_volume(*dem, continuum->particle_sources());
+        if (!prm.control.resume)
+          coupling->deposit_initial_volume(*dem, continuum->particle_sources());
       }
-    proposed_dt = prm.control.initial_time_step;
+    if (!prm.control.resume)
+      proposed_dt = prm.control.initial_time_step;
 
     pcout << "flotsam: " << dim << "D bed " << prm.geometry.width << " m x ";
     if (dim == 3)
@@ -119,7 +198,7 @@ namespace flotsam
   {
     const std::filesystem::path dir(prm.control.output_directory);
     const bool earlier_run = std::filesystem::exists(dir / "timeseries.csv");
-    if (earlier_run && !prm.control.overwrite_output)
+    if (earlier_run && !prm.control.overwrite_output && !prm.control.resume)
       throw InputError("simulation/output directory",
                        "'" + dir.string() +
                          "' holds the results of an earlier run; choose "
@@ -128,20 +207,27 @@ namespace flotsam
       std::filesystem::create_directories(dir);
     MPI_Barrier(comm);
 
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
-      timeseries = std::make_unique<io::CSVWriter>(
-        (dir / "timeseries.csv").string(),
-        diagnostics::timeseries_columns(prm.particles.densities));
-    if (continuum && Utilities::MPI::this_mpi_process(comm) == 0)
-      step_log = std::make_unique<io::CSVWriter>(
-        (dir / "continuum_steps.csv").string(),
-        std::vector<std::string>{"time", "dt", "nonlinear_iterations",
-                                 "linear_iterations", "rejected_attempts",
-                                 "clipped_mass_fraction"});
-    snapshots = std::make_unique<io::SnapshotWriter<dim>>(
-      dir.string(), prm.particles.slab_thickness);
-    layers = std::make_unique<diagnostics::LayerStatistics<dim>>(prm.layers,
-                                                                 prm.particles);
+    if (Utilities::MPI::this_mpi_process(comm) != 0)
+      return;
+    // A resumed run continues the files of the earlier one from where they
+    // stood at the checkpoint.
+    const auto open = [&](const std::string &name, std::vector<std::string> columns,
+                          const std::uintmax_t bytes_at_checkpoint) {
+      const std::string file = (dir / name).string();
+      return prm.control.resume ?
+               std::make_unique<io::CSVWriter>(file, columns, bytes_at_checkpoint) :
+               std::make_unique<io::CSVWriter>(file, columns);
+    };
+    timeseries = open("timeseries.csv",
+                      diagnostics::timeseries_columns(prm.particles.densities),
+                      timeseries_bytes);
+    if (continuum)
+      step_log = open("continuum_steps.csv",
+                      {"time", "dt", "nonlinear_iterations", "linear_iterations",
+                       "rejected_attempts", "clipped_mass_fraction"},
+                      step_log_bytes);
+    if (prm.control.resume)
+      snapshots->discard_snapshots_after_checkpoint();
   }
 
   // The outer (continuum) step: the proposal of the last step, bounded by
@@ -341,6 +427,145 @@ namespace flotsam
     ++n_snapshots;
   }
 
+  // Every 'checkpoint interval' of simulated time, every 'checkpoint wall
+  // interval' of wall time (as rank 0 sees it), and at the end of a run
+  // that writes checkpoints.
+  template <int dim>
+  void
+  Simulation<dim>::write_checkpoint_if_due(const bool run_ends)
+  {
+    const double interval = prm.control.checkpoint_interval;
+    const double wall_interval = prm.control.checkpoint_interval_wall;
+    if ((interval <= 0. && wall_interval <= 0.) || time == time_of_last_checkpoint)
+      return;
+    bool due = run_ends;
+    if (interval > 0. && time >= event_time(n_checkpoints + 1, interval) * (1. - 1e-12))
+      {
+        due           = true;
+        n_checkpoints = static_cast<unsigned int>(std::floor(time / interval + 1e-9));
+      }
+    if (wall_interval > 0.)
+      due = due || Utilities::MPI::broadcast(
+                     comm, wall_seconds() - wall_last_checkpoint >= wall_interval, 0);
+    if (due)
+      write_checkpoint();
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::write_checkpoint()
+  {
+    TimerOutput::Scope t(timer, "checkpoint");
+    namespace fs    = std::filesystem;
+    const bool root = Utilities::MPI::this_mpi_process(comm) == 0;
+    const fs::path kept  = checkpoint_directory(prm.control.output_directory);
+    const fs::path fresh = kept.string() + ".new";
+    if (root)
+      {
+        fs::remove_all(fresh);
+        fs::create_directories(fresh);
+      }
+    MPI_Barrier(comm);
+
+    // The order of the attached data is the order of resume_from_checkpoint().
+    dem->prepare_for_checkpoint();
+    if (continuum)
+      continuum->prepare_for_checkpoint();
+    tria.save((fresh / "mesh").string());
+    if (continuum)
+      continuum->checkpoint_written();
+    dem->continue_after_checkpoint();
+
+    const unsigned int n_particles = dem->n_particles();
+    bool               written     = true;
+    if (root)
+      {
+        std::ofstream out(fresh / "state");
+        {
+          boost::archive::text_oarchive archive(out);
+          timeseries_bytes = timeseries->bytes_written();
+          step_log_bytes   = step_log ? step_log->bytes_written() : 0;
+          serialize_run_state(archive);
+        }
+        out.close();
+        written = bool(out);
+        if (written)
+          {
+            // Written last: it marks the new checkpoint complete.
+            CheckpointSummary{dim, tria.n_cells(0)}.write(
+              fresh / "summary.txt", time, step_number, n_particles,
+              Utilities::MPI::n_mpi_processes(comm));
+            fs::remove_all(kept);
+            fs::rename(fresh, kept);
+          }
+      }
+    if (!Utilities::MPI::broadcast(comm, written, 0))
+      throw RunError("could not write the checkpoint in '" + fresh.string() +
+                     "' (disk full?)");
+    wall_last_checkpoint    = wall_seconds();
+    time_of_last_checkpoint = time;
+    pcout << "flotsam: checkpoint at t = " << time << " s in " << kept.string()
+          << std::endl;
+  }
+
+  // Everything of a checkpoint but the data attached to the mesh, both ways.
+  template <int dim>
+  template <class Archive>
+  void
+  Simulation<dim>::serialize_run_state(Archive &archive)
+  {
+    archive &time &last_dt &proposed_dt &step_number &n_diagnostics &n_snapshots
+      &n_rejected_steps &last_nonlinear_iterations &last_linear_iterations
+        &n_checkpoints &timeseries_bytes &step_log_bytes;
+    archive &*dem &*snapshots &*layers;
+    if (continuum)
+      archive &*continuum;
+    if (coupling)
+      archive &*coupling;
+  }
+
+  // The coarse mesh of the input, refined and partitioned as in the checkpoint.
+  template <int dim>
+  void
+  Simulation<dim>::load_checkpoint_mesh()
+  {
+    const auto dir = checkpoint_to_resume(prm.control.output_directory);
+    if (!std::filesystem::exists(dir / "summary.txt"))
+      throw InputError("simulation/resume",
+                       "there is no checkpoint in '" + dir.string() + "'");
+    const auto saved = CheckpointSummary::read(dir / "summary.txt");
+    if (saved.dimension != dim || saved.coarse_cells != tria.n_cells(0))
+      throw InputError("simulation/resume",
+                       "the checkpoint in '" + dir.string() + "' is of a " +
+                         std::to_string(saved.dimension) + "D mesh of " +
+                         std::to_string(saved.coarse_cells) +
+                         " coarse cells; this input makes a " + std::to_string(dim) +
+                         "D one of " + std::to_string(tria.n_cells(0)));
+    tria.load((dir / "mesh").string());
+  }
+
+  // Called by setup() on the mesh of the checkpoint, after the physics
+  // objects were made for it.
+  template <int dim>
+  void
+  Simulation<dim>::resume_from_checkpoint()
+  {
+    const auto    dir = checkpoint_to_resume(prm.control.output_directory);
+    std::ifstream in(dir / "state");
+    boost::archive::text_iarchive archive(in);
+    serialize_run_state(archive);
+    dem->resume_from_checkpoint();
+    if (continuum)
+      continuum->resume_from_checkpoint();
+    if (time >= prm.control.end_time * (1. - 1e-12))
+      throw InputError("simulation/end time",
+                       "the checkpoint is at t = " + std::to_string(time) +
+                         " s; a resumed run needs a later end time");
+    time_of_last_checkpoint = time;
+    pcout << "flotsam: resuming at t = " << time << " s (step " << step_number
+          << ") from " << dir.string() << std::endl;
+  }
+
   template <int dim>
   void
   Simulation<dim>::report_progress(const bool force)
@@ -351,8 +576,9 @@ namespace flotsam
       return;
     wall_last_progress = now;
     const double elapsed = now - wall_start;
-    const double left =
-      time > 0. ? elapsed * (prm.control.end_time - time) / time : 0.;
+    const double left = time > time_at_start ? elapsed * (prm.control.end_time - time) /
+                                                  (time - time_at_start) :
+                                                0.;
     std::ostringstream line;
     line << "t = " << std::setprecision(4) << std::fixed << time << " s"
          << "  step " << step_number << "  dt = " << std::scientific
@@ -412,10 +638,14 @@ namespace flotsam
   Simulation<dim>::run()
   {
     prepare_output_directory();
-    wall_start = wall_last_progress = wall_seconds();
-    write_diagnostics();
-    if (prm.control.output_interval > 0.)
-      write_snapshot();
+    wall_start = wall_last_progress = wall_last_checkpoint = wall_seconds();
+    time_at_start = time;
+    if (!prm.control.resume)
+      {
+        write_diagnostics();
+        if (prm.control.output_interval > 0.)
+          write_snapshot();
+      }
 
     while (time < prm.control.end_time * (1. - 1e-12))
       {
@@ -432,8 +662,10 @@ namespace flotsam
             time >= event_time(n_snapshots, prm.control.output_interval) *
                       (1. - 1e-12))
           write_snapshot();
+        write_checkpoint_if_due(false);
         report_progress(false);
       }
+    write_checkpoint_if_due(true);
 
     if (prm.control.progress_interval_wall > 0.)
       report_progress(true);

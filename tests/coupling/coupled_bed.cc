@@ -26,7 +26,8 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   ParameterHandler                 handler;
   flotsam::Parameters::declare_parameters(handler);
-  handler.parse_input_from_string(test::gently_fluidized_column + R"(
+  handler.parse_input_from_string(test::gently_fluidized_column +
+                                  test::light_and_heavy_particles + R"(
     subsection simulation
       set end time             = 1
       set output directory     = coupled-bed-results
@@ -35,14 +36,6 @@ main(int argc, char **argv)
       set diagnostics interval = 0.05
       set progress interval    = 0
       set timer summary        = false
-    end
-    subsection particles
-      set diameter           = 6.7e-3
-      set densities          = 1400, 3500
-      set number per density = 10
-    end
-    subsection coupling
-      set enabled = true
     end
     subsection diagnostics
       set averaging start = 0.5

@@ -41,6 +41,19 @@ namespace test
     end
   )";
 
+  // Light and heavy coal for the runs of the whole application on that
+  // column: 10 particles each of 6.7 mm, 1400 and 3500 kg/m^3, coupled.
+  inline const std::string light_and_heavy_particles = R"(
+    subsection particles
+      set diameter           = 6.7e-3
+      set densities          = 1400, 3500
+      set number per density = 10
+    end
+    subsection coupling
+      set enabled = true
+    end
+  )";
+
   // The rows of a timeseries.csv, each by column name.
   inline std::vector<std::map<std::string, double>>
   read_rows(const std::string &csv_file)

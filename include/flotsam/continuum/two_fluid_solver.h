@@ -134,6 +134,24 @@ namespace flotsam::continuum
     double
     reinit_after_mesh_change();
 
+    // Checkpoints (collective): the state of t^n and the particle sources
+    // for the next step travel in the mesh's checkpoint data, written by
+    // Triangulation::save() between prepare_for_checkpoint() and
+    // checkpoint_written(); resume_from_checkpoint() reads them back after
+    // Triangulation::load() and setup().
+    void
+    prepare_for_checkpoint();
+    void
+    checkpoint_written();
+    void
+    resume_from_checkpoint();
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &sources.eps_p_interval;
+    }
+
     // Nodal values of the particles' kernel sums (coupling). The drag of
     // the particles on phase k is drag_force + A_k (u_k^n - u_k) with A_k its
     // drag coefficient: drag_force is the force at the velocities of t^n,

@@ -22,6 +22,9 @@ namespace flotsam
     bool         timer_summary;
     bool         echo_timeseries;
     double       gravity_magnitude;
+    double       checkpoint_interval;
+    double       checkpoint_interval_wall;
+    bool         resume;
 
     double       initial_time_step;
     double       minimum_time_step;

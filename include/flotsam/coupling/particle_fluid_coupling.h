@@ -135,6 +135,15 @@ namespace flotsam::coupling
     {
       return radius;
     }
+    // For a checkpoint, taken after deposit(): what the next deposit needs
+    // of the past (the averages themselves are already on the mesh).
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &span_of_last_cycle &span_of_cycle_before;
+    }
+
     // Smallest distance between two vertices of a cell of the mesh [m].
     double
     smallest_cell() const

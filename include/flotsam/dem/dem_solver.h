@@ -146,6 +146,27 @@ namespace flotsam::dem
     void
     reinit_after_mesh_change();
 
+    // Checkpoints (collective). The particles, contact history included,
+    // travel in the mesh's checkpoint data: prepare_for_checkpoint() before
+    // Triangulation::save(), resume_from_checkpoint() after
+    // Triangulation::load() and after serialize() read the counters. The
+    // neighbour lists are rebuilt, and a run that goes on after writing a
+    // checkpoint rebuilds them too (continue_after_checkpoint()), so that
+    // it continues as a resumed run does.
+    void
+    prepare_for_checkpoint();
+    void
+    continue_after_checkpoint();
+    void
+    resume_from_checkpoint();
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &current_time &step_count &build_count &removed_count
+        &history_overflow_count &*handler;
+    }
+
     const dealii::Particles::ParticleHandler<dim, dim> &
     particle_handler() const;
     dealii::Particles::ParticleHandler<dim, dim> &

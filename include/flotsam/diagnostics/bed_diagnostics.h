@@ -70,6 +70,13 @@ namespace flotsam::diagnostics
     void
     write(const std::string &filename, MPI_Comm comm) const;
 
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &share_sum &samples;
+    }
+
   private:
     LayerParameters     prm;
     std::vector<double> densities;

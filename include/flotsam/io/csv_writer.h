@@ -1,6 +1,7 @@
 #ifndef flotsam_io_csv_writer_h
 #define flotsam_io_csv_writer_h
 
+#include <cstdint>
 #include <fstream>
 #include <map>
 #include <string>
@@ -15,6 +16,14 @@ namespace flotsam::io
   {
   public:
     CSVWriter(const std::string &filename, std::vector<std::string> columns);
+    // Continues a file written by an earlier run, cut back to its first
+    // 'size' bytes (what bytes_written() said at a checkpoint).
+    CSVWriter(const std::string        &filename,
+              std::vector<std::string>  columns,
+              std::uintmax_t            size);
+
+    std::uintmax_t
+    bytes_written();
 
     void
     write_row(const std::map<std::string, double> &values);

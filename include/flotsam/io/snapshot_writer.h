@@ -53,6 +53,20 @@ namespace flotsam::io
           const FieldHook                                    &add_fields = {},
           const ParticleForceHook                            &fluid_forces = {});
 
+    // The records of the snapshots written so far (pvd, xdmf, the counter),
+    // for a checkpoint.
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &counter &field_records &particle_records &xdmf_entries;
+    }
+
+    // After a resume: drops from particles.h5 the snapshots an interrupted
+    // run wrote after its checkpoint; they are written again (rank 0).
+    void
+    discard_snapshots_after_checkpoint() const;
+
   private:
     void
     write_fields(double                                                      time,

@@ -16,6 +16,7 @@
 #include <flotsam/io/csv_writer.h>
 #include <flotsam/io/snapshot_writer.h>
 
+#include <cstdint>
 #include <memory>
 
 namespace flotsam
@@ -54,6 +55,17 @@ namespace flotsam
     void
     write_snapshot();
     void
+    write_checkpoint_if_due(bool run_ends);
+    void
+    write_checkpoint();
+    void
+    load_checkpoint_mesh();
+    template <class Archive>
+    void
+    serialize_run_state(Archive &archive);
+    void
+    resume_from_checkpoint();
+    void
     report_progress(bool force);
     void
     print_summary();
@@ -75,7 +87,12 @@ namespace flotsam
     unsigned int last_nonlinear_iterations = 0, last_linear_iterations = 0,
                  n_rejected_steps = 0;
     unsigned int step_number = 0, n_diagnostics = 0, n_snapshots = 0;
-    double       wall_start = 0., wall_last_progress = 0.;
+    double       wall_start = 0., wall_last_progress = 0., time_at_start = 0.;
+    double       wall_last_checkpoint = 0.;
+    unsigned int n_checkpoints = 0; // at multiples of the checkpoint interval
+    double       time_of_last_checkpoint = -1.;
+    // Of a resumed run: the length of the CSV files at the checkpoint [bytes].
+    std::uintmax_t timeseries_bytes = 0, step_log_bytes = 0;
   };
 
   // Run (or only set up, for --dry-run) in the dimension of the parameters.
