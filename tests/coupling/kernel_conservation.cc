@@ -7,6 +7,13 @@
 //   int eps_p dx           = N V / t_slab           (volume)
 //   int f_pg + f_pm dx     = -sum_i F_drag,i / t_slab (momentum, M14-M15)
 // and that every particle felt a drag (the invariant is not 0 = 0).
+// One particle falls at 3 m/s through the freeboard from 1 mm above the
+// partition (on 2 ranks, p4est gives rank 0 the cells up to y = 0.12 for
+// x < 0.02) across it within the step: the DEM re-sorts it to the other
+// rank in the middle of the sub-cycle, both ranks sampled it, and each
+// deposits its share (presence). Checked that it was seen by all ranks (1
+// or 2) with shares adding to 1; a particle once deposited in full by both
+// ranks broke the volume.
 
 #include <deal.II/base/quadrature_lib.h>
 
@@ -28,7 +35,9 @@ main(int argc, char **argv)
     {Point<2>(0.05, 0.05), Tensor<1, 2>({-0.2, 0.1}), {}, 0},      // refinement edge
     {Point<2>(0.08, 0.02), Tensor<1, 2>({0.05, 0.05}), {}, 0},
     {Point<2>(0.0966, 0.15), Tensor<1, 2>({0., -0.1}), {}, 0},     // right wall
-    {Point<2>(0.03, 0.17), Tensor<1, 2>({0.2, 0.}), {}, 0}};       // freeboard
+    {Point<2>(0.03, 0.17), Tensor<1, 2>({0.2, 0.}), {}, 0},        // freeboard
+    {Point<2>(0.015, 0.121), Tensor<1, 2>({0., -3.}), {}, 0}};     // crossing ranks
+  const unsigned long long crossing = seeds.size() - 1; // ids follow the seeds
   test::CoupledBed<2> bed(
     R"(
     subsection simulation
@@ -58,7 +67,7 @@ main(int argc, char **argv)
           cell->set_refine_flag();
       tria.execute_coarsening_and_refinement();
     });
-  bed.step(1e-4);
+  bed.step(1e-3);
 
   const auto &sources = bed.continuum->particle_sources();
   const auto &dof_s   = bed.continuum->scalar_dof_handler();
@@ -96,6 +105,12 @@ main(int argc, char **argv)
     if ((f.gas_drag + f.medium_drag).norm() == 0.)
       ++without_drag;
   without_drag = Utilities::MPI::sum(without_drag, MPI_COMM_WORLD);
+  const auto  &forces = bed.coupling->particle_forces();
+  const auto   seen   = forces.find(crossing);
+  const double crossing_share =
+    Utilities::MPI::sum(seen != forces.end() ? seen->second.presence : 0., MPI_COMM_WORLD);
+  const unsigned int crossing_ranks =
+    Utilities::MPI::sum(seen != forces.end() ? 1u : 0u, MPI_COMM_WORLD);
   const unsigned int ranks_with_particles =
     Utilities::MPI::sum(bed.dem->n_local() > 0 ? 1u : 0u, MPI_COMM_WORLD);
   test::out() << "particles " << bed.dem->n_particles() << " on " << ranks_with_particles
@@ -104,5 +119,8 @@ main(int argc, char **argv)
   test::check_below("|int (f_pg + f_pm) dx + sum F_drag / t_slab| / |sum F_drag / t_slab|",
                     (momentum + drag).norm() / drag.norm(), 1e-12);
   test::check_below("particles that felt no drag", without_drag, 0.);
+  test::check_relative("ranks that deposited the crossing particle", crossing_ranks,
+                       Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 0.);
+  test::check_relative("its shares of the sub-cycle, summed", crossing_share, 1., 1e-12);
   return test::exit_code();
 }
