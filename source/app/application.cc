@@ -17,12 +17,14 @@ namespace flotsam
   namespace
   {
     const char *usage =
-      "usage: flotsam [--help] [--print-parameters] [--dry-run] FILE.prm\n"
+      "usage: flotsam [--help] [--print-parameters] [--dry-run] [--resume] FILE.prm\n"
       "  --help              this text\n"
       "  --print-parameters  every parameter with its default, allowed values\n"
       "                      and documentation (units), then exit\n"
       "  --dry-run           read and check FILE.prm, set up mesh and\n"
-      "                      particles, then stop without writing output\n";
+      "                      particles, then stop without writing output\n"
+      "  --resume            continue the run from the checkpoint in its output\n"
+      "                      directory (as 'simulation/resume = true')\n";
 
     // deal.II's parameter exceptions carry a readable message after their
     // banner; keep only that part.
@@ -44,7 +46,7 @@ namespace flotsam
   {
     const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
 
-    bool        print_parameters = false, dry_run = false;
+    bool        print_parameters = false, dry_run = false, resume = false;
     std::string filename;
     for (int a = 1; a < argc; ++a)
       {
@@ -59,6 +61,8 @@ namespace flotsam
           print_parameters = true;
         else if (arg == "--dry-run")
           dry_run = true;
+        else if (arg == "--resume")
+          resume = true;
         else if (!arg.empty() && arg[0] == '-')
           {
             if (root)
@@ -113,6 +117,7 @@ namespace flotsam
           return report("cannot open the file");
         prm.parse_input(filename);
         parameters.parse_parameters(prm);
+        parameters.control.resume = parameters.control.resume || resume;
       }
     catch (const InputError &e)
       {
