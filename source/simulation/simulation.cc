@@ -207,10 +207,9 @@ namespace flotsam
       std::filesystem::create_directories(dir);
     MPI_Barrier(comm);
 
-    if (Utilities::MPI::this_mpi_process(comm) != 0)
-      return;
     // A resumed run continues the files of the earlier one from where they
-    // stood at the checkpoint.
+    // stood at the checkpoint. Only rank 0 writes them; its failure stops
+    // every rank.
     const auto open = [&](const std::string &name, std::vector<std::string> columns,
                           const std::uintmax_t bytes_at_checkpoint) {
       const std::string file = (dir / name).string();
@@ -218,16 +217,28 @@ namespace flotsam
                std::make_unique<io::CSVWriter>(file, columns, bytes_at_checkpoint) :
                std::make_unique<io::CSVWriter>(file, columns);
     };
-    timeseries = open("timeseries.csv",
-                      diagnostics::timeseries_columns(prm.particles.densities),
-                      timeseries_bytes);
-    if (continuum)
-      step_log = open("continuum_steps.csv",
-                      {"time", "dt", "nonlinear_iterations", "linear_iterations",
-                       "rejected_attempts", "clipped_mass_fraction"},
-                      step_log_bytes);
-    if (prm.control.resume)
-      snapshots->discard_snapshots_after_checkpoint();
+    std::string failure;
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      try
+        {
+          timeseries = open("timeseries.csv",
+                            diagnostics::timeseries_columns(prm.particles.densities),
+                            timeseries_bytes);
+          if (continuum)
+            step_log = open("continuum_steps.csv",
+                            {"time", "dt", "nonlinear_iterations", "linear_iterations",
+                             "rejected_attempts", "clipped_mass_fraction"},
+                            step_log_bytes);
+          if (prm.control.resume)
+            snapshots->discard_snapshots_after_checkpoint();
+        }
+      catch (const RunError &e)
+        {
+          failure = e.what();
+        }
+    failure = Utilities::MPI::broadcast(comm, failure, 0);
+    if (!failure.empty())
+      throw RunError(failure);
   }
 
   // The outer (continuum) step: the proposal of the last step, bounded by
