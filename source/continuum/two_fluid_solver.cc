@@ -543,6 +543,7 @@ namespace flotsam::continuum
           {
             report.accepted              = true;
             report.clipped_mass_fraction = clipped_mass_fraction;
+            last_budget                  = evaluate_momentum_budget();
             accept_new_state();
             return report;
           }

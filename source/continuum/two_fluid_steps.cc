@@ -86,6 +86,7 @@ namespace flotsam::continuum
     TimerOutput::Scope t(timer, "continuum: momentum matrix");
     build_velocity_constraints();
     matrix_v = 0.;
+    constrained_rows.clear();
     Vector rhs(owned_v, comm);
     // Lumped integrals of the nodes, assembled over ghost boundaries.
     Vector vol, a_g, a_m, drag, th, pk;
@@ -283,6 +284,8 @@ namespace flotsam::continuum
             }
           if (johnson_jackson && cell->at_boundary())
             add_johnson_jackson_friction(cell, local_dof, cell_matrix);
+          if (cell->at_boundary())
+            keep_constrained_rows(cell, dofs_v, cell_matrix, cell_rhs);
           constraints_v.distribute_local_to_global(cell_matrix, cell_rhs, dofs_v,
                                                    matrix_v, rhs);
           for (unsigned int v = 0; v < n_s; ++v)
@@ -375,6 +378,70 @@ namespace flotsam::continuum
         }
   }
 
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::keep_constrained_rows(
+    const typename DoFHandler<dim>::active_cell_iterator &cell,
+    const std::vector<types::global_dof_index>           &dofs_v,
+    const FullMatrix<double>                             &cell_matrix,
+    const dealii::Vector<double>                         &cell_rhs)
+  {
+    ConstrainedRows kept;
+    kept.cell              = cell;
+    const double tol       = 1e-9 * geometry.height;
+    for (unsigned int i = 0; i < dofs_v.size(); ++i)
+      if (constraints_v.is_constrained(dofs_v[i]) &&
+          !constraints_vh.is_constrained(dofs_v[i]))
+        {
+          const unsigned int v = fe_velocity.system_to_component_index(i).second;
+          kept.rows.push_back(i);
+          kept.at_inlet.push_back(std::abs(cell->vertex(v)[dim - 1]) < tol);
+          for (unsigned int j = 0; j < dofs_v.size(); ++j)
+            kept.matrix.push_back(cell_matrix(i, j));
+          kept.rhs.push_back(cell_rhs(i));
+        }
+    if (!kept.rows.empty())
+      constrained_rows.push_back(std::move(kept));
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::add_pressure_and_gravity(
+    const FEValues<dim>                         &fv_s,
+    const std::array<unsigned int, (1u << dim)> &lid,
+    dealii::Vector<double>                      &cell_rhs) const
+  {
+    constexpr unsigned int n_nodes = 1u << dim;
+    const unsigned int     n_q     = fv_s.n_quadrature_points;
+    std::array<double, n_nodes> e_v, ep_v, p_v, pm_v;
+    const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
+                 *p_l = local_values(p), *pm_l = local_values(solid_pressure);
+    for (unsigned int v = 0; v < n_nodes; ++v)
+      {
+        e_v[v]  = e_l[lid[v]];
+        ep_v[v] = ep_l[lid[v]];
+        p_v[v]  = p_l[lid[v]];
+        pm_v[v] = pm_l[lid[v]];
+      }
+    for (unsigned int q = 0; q < n_q; ++q)
+      {
+        const PhaseFractions f  = phase_fractions(value_at(fv_s, e_v, q),
+                                                  value_at(fv_s, ep_v, q));
+        const Tensor<1, dim> gp  = gradient_at(fv_s, p_v, q);
+        const Tensor<1, dim> gpm = gradient_at(fv_s, pm_v, q);
+        for (unsigned int i = 0; i < cell_rhs.size(); ++i)
+          {
+            const auto [c, v] = fe_velocity.system_to_component_index(i);
+            const unsigned int a   = c % dim;
+            const double       phi = fv_s.shape_value(v, q) * fv_s.JxW(q);
+            cell_rhs(i) += phi * (c < dim ? f.gas * (prm.gas.density * gravity[a] - gp[a]) :
+                                            f.medium_momentum *
+                                                (prm.medium.density * gravity[a] - gp[a]) -
+                                              gpm[a]);
+          }
+      }
+  }
+
   // Right side of the momentum predictor: the fixed part plus the pressure,
   // solid-pressure and gravity forces of the current iterate.
   template <int dim>
@@ -389,55 +456,23 @@ namespace flotsam::continuum
                        update_values | update_gradients | update_JxW_values);
     const unsigned int n_v = fe_velocity.n_dofs_per_cell();
     const unsigned int n_q = quad.size();
-    dealii::Vector<double>               cell_rhs(n_v);
-    std::vector<double>                  e_q(n_q), ep_q(n_q);
-    std::vector<Tensor<1, dim>>          gp_q(n_q), gpm_q(n_q);
-    dealii::Vector<double>               f_q(n_velocity_components);
-    std::array<double, 1u << dim>        e_v, ep_v, p_v, pm_v;
-    const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
-                 *p_l = local_values(p), *pm_l = local_values(solid_pressure);
-    const double eps_g_min = prm.packed_void_fraction() - prm.packing_tolerance;
+    dealii::Vector<double> cell_rhs(n_v);
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fv_s.reinit(cell);
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
-          for (unsigned int v = 0; v < e_v.size(); ++v)
-            {
-              e_v[v]  = e_l[lid[v]];
-              ep_v[v] = ep_l[lid[v]];
-              p_v[v]  = p_l[lid[v]];
-              pm_v[v] = pm_l[lid[v]];
-            }
-          for (unsigned int q = 0; q < n_q; ++q)
-            {
-              e_q[q]   = value_at(fv_s, e_v, q);
-              ep_q[q]  = value_at(fv_s, ep_v, q);
-              gp_q[q]  = gradient_at(fv_s, p_v, q);
-              gpm_q[q] = gradient_at(fv_s, pm_v, q);
-            }
           cell_rhs = 0.;
-          for (unsigned int q = 0; q < n_q; ++q)
-            {
-              const double em    = std::clamp(e_q[q], 0., 1.);
-              const double e_eff = std::max(em, prm.dilute_limit);
-              const double eg    = std::max(1. - em - ep_q[q], eps_g_min);
-              if (manufactured)
-                for (unsigned int c = 0; c < n_velocity_components; ++c)
-                  f_q(c) = manufactured_source(cell, q)[c];
+          add_pressure_and_gravity(fv_s, lid, cell_rhs);
+          if (manufactured)
+            for (unsigned int q = 0; q < n_q; ++q)
               for (unsigned int i = 0; i < n_v; ++i)
                 {
-                  const auto [c, v] = fe_velocity.system_to_component_index(i);
-                  const unsigned int a   = c % dim;
-                  const double       phi = fv_s.shape_value(v, q) * fv_s.JxW(q);
-                  cell_rhs(i) +=
-                    phi * ((c < dim ? eg * (prm.gas.density * gravity[a] - gp_q[q][a]) :
-                                      e_eff * (prm.medium.density * gravity[a] -
-                                               gp_q[q][a]) -
-                                        gpm_q[q][a]) +
-                           f_q(c));
+                  const unsigned int c = fe_velocity.system_to_component_index(i).first;
+                  const unsigned int v = fe_velocity.system_to_component_index(i).second;
+                  cell_rhs(i) += fv_s.shape_value(v, q) * fv_s.JxW(q) *
+                                 manufactured_source(cell, q)[c];
                 }
-            }
           for (unsigned int i = 0; i < n_v; ++i)
             {
               const auto [c, v] = fe_velocity.system_to_component_index(i);

@@ -225,6 +225,10 @@ namespace flotsam
                             diagnostics::timeseries_columns(prm.particles.densities),
                             timeseries_bytes);
           if (continuum)
+            budget_log = open("budget.csv",
+                              diagnostics::MomentumBudgetRecorder<dim>::columns(),
+                              budget_bytes);
+          if (continuum)
             step_log = open("continuum_steps.csv",
                             {"time", "dt", "nonlinear_iterations", "linear_iterations",
                              "rejected_attempts", "clipped_mass_fraction"},
@@ -360,6 +364,18 @@ namespace flotsam
 
   template <int dim>
   void
+  Simulation<dim>::record_momentum_budget(
+    const continuum::MomentumBudget &continuum_budget)
+  {
+    if (!continuum)
+      return;
+    TimerOutput::Scope t(timer, "diagnostics");
+    budget.add_step(continuum_budget, *dem, coupling.get(),
+                    prm.control.template gravity<dim>().norm(), last_dt, comm);
+  }
+
+  template <int dim>
+  void
   Simulation<dim>::adapt_mesh_if_due()
   {
     if (!prm.adaptation.enabled || step_number % prm.adaptation.interval != 0)
@@ -395,6 +411,13 @@ namespace flotsam
         row[name] = value;
     if (timeseries)
       timeseries->write_row(row);
+    if (continuum)
+      {
+        const auto budget_row =
+          budget.take_row(time, *dem, coupling ? coupling->slab_depth() : 1., comm);
+        if (budget_log)
+          budget_log->write_row(budget_row);
+      }
     if (prm.control.echo_timeseries)
       {
         std::ostringstream line;
@@ -496,6 +519,7 @@ namespace flotsam
           boost::archive::text_oarchive archive(out);
           timeseries_bytes = timeseries->bytes_written();
           step_log_bytes   = step_log ? step_log->bytes_written() : 0;
+          budget_bytes     = budget_log ? budget_log->bytes_written() : 0;
           serialize_run_state(archive);
         }
         out.close();
@@ -527,8 +551,8 @@ namespace flotsam
   {
     archive &time &last_dt &proposed_dt &step_number &n_diagnostics &n_snapshots
       &n_rejected_steps &last_nonlinear_iterations &last_linear_iterations
-        &n_checkpoints &timeseries_bytes &step_log_bytes;
-    archive &*dem &*snapshots &*layers;
+        &n_checkpoints &timeseries_bytes &step_log_bytes &budget_bytes;
+    archive &*dem &*snapshots &*layers &budget;
     if (continuum)
       archive &*continuum;
     if (coupling)
@@ -661,8 +685,12 @@ namespace flotsam
     while (time < prm.control.end_time * (1. - 1e-12))
       {
         last_dt = advance_continuum(next_time_step());
+        const auto continuum_budget =
+          continuum ? continuum->momentum_budget() :
+                      continuum::MomentumBudget();
         advance_particles(time + last_dt);
         deposit_particle_sources();
+        record_momentum_budget(continuum_budget);
         time += last_dt;
         ++step_number;
         adapt_mesh_if_due();

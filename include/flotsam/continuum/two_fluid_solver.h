@@ -19,6 +19,7 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <flotsam/continuum/phase_fractions.h>
 #include <flotsam/continuum/two_fluid_parameters.h>
 #include <flotsam/core/bed_geometry.h>
 
@@ -31,6 +32,10 @@ namespace dealii
 {
   template <int dim, int spacedim>
   class DataOut;
+  template <int dim, int spacedim>
+  class FEValues;
+  template <typename number>
+  class Vector;
   template <typename number>
   class FullMatrix;
   namespace parallel::distributed
@@ -63,6 +68,44 @@ namespace flotsam::continuum
     double mean_speed_medium; // eps_m-weighted mean |u_m| [m/s]
     double bed_height;        // width-averaged eps_m falls below half packed [m]
     double eps_m_min, eps_m_max;
+  };
+
+  // The vertical forces on each continuum over the whole domain in the
+  // last accepted step, as the discrete momentum equations of that step
+  // balance them [N, per unit depth in 2D]; index 0 gas, 1 medium. The
+  // forces of the constrained rows (inlet, walls) are their residuals: the
+  // force the boundary had to apply to hold the prescribed velocity.
+  // Summed, every term of a phase gives minus the residual of its
+  // unconstrained rows, which is zero at convergence
+  // (doc/theory/momentum_budget.md).
+  struct MomentumBudget
+  {
+    std::array<double, 2> weight{};          // int eps_k rho_k g
+    std::array<double, 2> pressure{};        // -int eps_k dp/dy
+    double                solid_pressure = 0.; // -int dP_m/dy (medium)
+    std::array<double, 2> interphase_drag{}; // gas-medium, equal and opposite
+    std::array<double, 2> particle_drag{};   // the particles' drag sources
+    double                wall_shear = 0.;   // Johnson-Jackson (medium)
+    std::array<double, 2> inlet_force{};     // reactions of the inlet rows
+    std::array<double, 2> wall_force{};      // reactions of the wall rows
+    std::array<double, 2> momentum_change{}; // -(lumped) d(momentum)/dt
+    std::array<double, 2> convection{};      // -int eps_k rho_k u_k.grad v_k
+    // The pressure force on the whole domain, (p_inlet - p_outlet) area =
+    // -int dp/dy, is pressure[0] + pressure[1] + the particles' share,
+    // -int eps_p dp/dy (they feel -V grad p), + the defect of the clamped
+    // phase fractions, -int (1 - eps_g - eps_m - eps_p) dp/dy.
+    double boundary_pressure = 0., particle_pressure_share = 0.,
+           fraction_defect   = 0.;
+    // Weight of the medium mass, M_m g, as the diagnostics count it.
+    double medium_weight = 0.;
+
+    double
+    phase_sum(const unsigned int k) const
+    {
+      return weight[k] + pressure[k] + (k == 1 ? solid_pressure + wall_shear : 0.) +
+             interphase_drag[k] + particle_drag[k] + inlet_force[k] + wall_force[k] +
+             momentum_change[k] + convection[k];
+    }
   };
 
   // Gas and medium as two interpenetrating continua (MODEL.md M2-M6) on
@@ -109,6 +152,13 @@ namespace flotsam::continuum
 
     ContinuumDiagnostics
     diagnostics() const;
+
+    // The momentum budget of the last accepted step.
+    const MomentumBudget &
+    momentum_budget() const
+    {
+      return last_budget;
+    }
 
     // The inlet gas flux of the following steps (velocity ramps) [m/s].
     void
@@ -229,6 +279,30 @@ namespace flotsam::continuum
       const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
       const std::vector<std::array<unsigned int, 2 * dim>>         &local_dof,
       dealii::FullMatrix<double>                                   &cell_matrix) const;
+    PhaseFractions
+    phase_fractions(const double eps_m, const double eps_p) const
+    {
+      return continuum::phase_fractions(eps_m, eps_p,
+                                        prm.packed_void_fraction() - prm.packing_tolerance,
+                                        prm.dilute_limit);
+    }
+    // Evaluated before the step is accepted, while t^n is still at hand
+    // (collective).
+    MomentumBudget
+    evaluate_momentum_budget() const;
+    MomentumBudget last_budget;
+    void
+    keep_constrained_rows(
+      const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+      const std::vector<dealii::types::global_dof_index>           &dofs_v,
+      const dealii::FullMatrix<double>                             &cell_matrix,
+      const dealii::Vector<double>                                 &cell_rhs);
+    // The pressure, solid-pressure and gravity forces of the current
+    // iterate on the velocity dofs of one cell (fv_s reinitialised on it).
+    void
+    add_pressure_and_gravity(const dealii::FEValues<dim, dim>           &fv_s,
+                             const std::array<unsigned int, (1u << dim)> &lid,
+                             dealii::Vector<double>                     &cell_rhs) const;
     void
     assemble_pressure_matrix();
     unsigned int
@@ -291,6 +365,20 @@ namespace flotsam::continuum
     {
       return v.trilinos_vector()[0];
     }
+
+    // The rows of the momentum equations that the velocity constraints
+    // replace (inlet and walls), as the cells assembled them before the
+    // condensation: their residual is the force of the boundary
+    // (momentum_budget()).
+    struct ConstrainedRows
+    {
+      typename dealii::DoFHandler<dim>::active_cell_iterator cell; // scalar
+      std::vector<unsigned int>  rows;     // local velocity dofs
+      std::vector<bool>          at_inlet; // else at a wall
+      std::vector<double>        matrix;   // rows.size() x dofs per cell
+      std::vector<double>        rhs;
+    };
+    std::vector<ConstrainedRows> constrained_rows;
 
     dealii::TrilinosWrappers::SparseMatrix matrix_v, matrix_p, matrix_e, matrix_t;
     dealii::TrilinosWrappers::PreconditionILU momentum_preconditioner;

@@ -144,6 +144,14 @@ namespace flotsam::coupling
       ar &span_of_last_cycle &span_of_cycle_before;
     }
 
+    // What one particle's volume is spread over across the plane: the slab
+    // thickness in 2D, 1 in 3D [m].
+    double
+    slab_depth() const
+    {
+      return depth;
+    }
+
     // Smallest distance between two vertices of a cell of the mesh [m].
     double
     smallest_cell() const

@@ -12,6 +12,7 @@
 #include <flotsam/core/parameters.h>
 #include <flotsam/coupling/particle_fluid_coupling.h>
 #include <flotsam/diagnostics/bed_diagnostics.h>
+#include <flotsam/diagnostics/momentum_budget.h>
 #include <flotsam/dem/dem_solver.h>
 #include <flotsam/io/csv_writer.h>
 #include <flotsam/io/snapshot_writer.h>
@@ -48,6 +49,10 @@ namespace flotsam
     advance_particles(double t_end);
     void
     deposit_particle_sources();
+    // The momentum budget of the step just taken, continua and particles.
+    void
+    record_momentum_budget(
+      const continuum::MomentumBudget &continuum_budget);
     void
     adapt_mesh_if_due();
     void
@@ -79,7 +84,8 @@ namespace flotsam
     std::unique_ptr<dem::DEMSolver<dim>>           dem;
     std::unique_ptr<continuum::TwoFluidSolver<dim>> continuum;
     std::unique_ptr<coupling::ParticleFluidCoupling<dim>> coupling;
-    std::unique_ptr<io::CSVWriter>                 timeseries, step_log;
+    std::unique_ptr<io::CSVWriter>                 timeseries, step_log, budget_log;
+    diagnostics::MomentumBudgetRecorder<dim>       budget;
     std::unique_ptr<io::SnapshotWriter<dim>>       snapshots;
     std::unique_ptr<diagnostics::LayerStatistics<dim>> layers;
 
@@ -92,7 +98,7 @@ namespace flotsam
     unsigned int n_checkpoints = 0; // at multiples of the checkpoint interval
     double       time_of_last_checkpoint = -1.;
     // Of a resumed run: the length of the CSV files at the checkpoint [bytes].
-    std::uintmax_t timeseries_bytes = 0, step_log_bytes = 0;
+    std::uintmax_t timeseries_bytes = 0, step_log_bytes = 0, budget_bytes = 0;
   };
 
   // Run (or only set up, for --dry-run) in the dimension of the parameters.
