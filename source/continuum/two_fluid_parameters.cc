@@ -120,6 +120,13 @@ namespace flotsam::continuum
                       "Medium fraction below which the medium momentum "
                       "coefficients use this value, so that the medium "
                       "velocity stays defined where there is no medium [-].");
+    prm.declare_entry("medium continuity correction", "true", Patterns::Bool(),
+                      "Subtract u_m times the defect between the medium's "
+                      "transport and the continuity implied by its momentum "
+                      "convection, so that the medium momentum is conserved "
+                      "and the pressure drop carries the bed weight; false "
+                      "only to measure what the correction does "
+                      "(doc/theory/momentum_budget.md) [-].");
     prm.leave_subsection();
   }
 
@@ -170,6 +177,7 @@ namespace flotsam::continuum
     linear_tolerance          = prm.get_double("linear solver tolerance");
     packing_tolerance         = prm.get_double("packing tolerance");
     dilute_limit              = prm.get_double("dilute limit");
+    medium_continuity_defect  = prm.get_bool("medium continuity correction");
     prm.leave_subsection();
 
     if (initial_volume_fraction > medium.packing_fraction + 1e-12)

@@ -473,7 +473,7 @@ namespace flotsam::continuum
                 assemble_pressure_matrix();
               }
             update_nodal_closures();
-            report.linear_iterations += solve_momentum_predictor();
+            report.linear_iterations += solve_momentum_predictor(dt);
             report.linear_iterations += solve_pressure_correction(dt);
             correct_velocities();
             report.linear_iterations += transport_medium_fraction(dt);

@@ -442,11 +442,74 @@ namespace flotsam::continuum
       }
   }
 
+  // The medium momentum is solved in non-conservative form, eps rho Du/Dt,
+  // with the inertia and convection of t^n. Summed over the nodes, its
+  // convection is -sum_v u_v int phi_v div(eps rho u), the continuity of
+  // the interpolated flux, while the medium mass actually moves by the
+  // bounded transport (upwinded, with the implicit compaction). The
+  // difference is a net force on the medium: 7 % of the bed weight on
+  // 20 mm cells, and with it a pressure drop 8 % above the bed weight
+  // (doc/theory/momentum_budget.md). Subtracting u times the continuity
+  // defect (as OpenFOAM's multiphase solvers do, Rusche 2002) makes the
+  // inertia and convection add up to the change of the medium momentum
+  // carried by the transport's eps_m: for node v the defect is
+  //   rho/dt int phi_v (eps^k - eps^n) - int eps^n rho u^n . grad phi_v,
+  // lagged by one outer iteration (eps^k, u^k the current iterate), so
+  // that at convergence it holds with eps^{n+1} and u^{n+1}.
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::add_medium_continuity_defect(
+    const FEValues<dim>                         &fv_s,
+    const std::array<unsigned int, (1u << dim)> &lid,
+    const double                                 dt,
+    dealii::Vector<double>                      &cell_rhs) const
+  {
+    constexpr unsigned int n_nodes = 1u << dim;
+    const unsigned int     n_q     = fv_s.n_quadrature_points;
+    std::array<double, n_nodes>         e_v, e_old_v, ep_v, defect;
+    std::array<Tensor<1, dim>, n_nodes> um_v, um_old_v;
+    const double *e_l = local_values(eps_m), *e_old_l = local_values(eps_m_old),
+                 *ep_l = local_values(sources.eps_p), *u_l = local_values(u),
+                 *u_old_l = local_values(u_old);
+    for (unsigned int v = 0; v < n_nodes; ++v)
+      {
+        e_v[v]     = e_l[lid[v]];
+        e_old_v[v] = e_old_l[lid[v]];
+        ep_v[v]    = ep_l[lid[v]];
+        const auto &vl = node_velocity_lids[lid[v]];
+        for (unsigned int a = 0; a < dim; ++a)
+          {
+            um_v[v][a]     = u_l[vl[dim + a]];
+            um_old_v[v][a] = u_old_l[vl[dim + a]];
+          }
+        defect[v] = 0.;
+      }
+    const double rho = prm.medium.density;
+    for (unsigned int q = 0; q < n_q; ++q)
+      {
+        const double ep    = value_at(fv_s, ep_v, q);
+        const double e_new = phase_fractions(value_at(fv_s, e_v, q), ep).medium_momentum;
+        const double e_old =
+          phase_fractions(value_at(fv_s, e_old_v, q), ep).medium_momentum;
+        const Tensor<1, dim> mass_flux = e_old * rho * value_at(fv_s, um_old_v, q);
+        for (unsigned int v = 0; v < n_nodes; ++v)
+          defect[v] += (rho / dt * (e_new - e_old) * fv_s.shape_value(v, q) -
+                        mass_flux * fv_s.shape_grad(v, q)) *
+                       fv_s.JxW(q);
+      }
+    for (unsigned int i = 0; i < cell_rhs.size(); ++i)
+      {
+        const auto [c, v] = fe_velocity.system_to_component_index(i);
+        if (c >= dim)
+          cell_rhs(i) -= defect[v] * um_v[v][c - dim];
+      }
+  }
+
   // Right side of the momentum predictor: the fixed part plus the pressure,
   // solid-pressure and gravity forces of the current iterate.
   template <int dim>
   unsigned int
-  TwoFluidSolver<dim>::solve_momentum_predictor()
+  TwoFluidSolver<dim>::solve_momentum_predictor(const double dt)
   {
     TimerOutput::Scope t(timer, "continuum: momentum");
     Vector rhs(momentum_rhs_fixed);
@@ -464,6 +527,8 @@ namespace flotsam::continuum
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
           cell_rhs = 0.;
           add_pressure_and_gravity(fv_s, lid, cell_rhs);
+          if (prm.medium_continuity_defect)
+            add_medium_continuity_defect(fv_s, lid, dt, cell_rhs);
           if (manufactured)
             for (unsigned int q = 0; q < n_q; ++q)
               for (unsigned int i = 0; i < n_v; ++i)

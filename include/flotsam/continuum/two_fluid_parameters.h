@@ -55,6 +55,7 @@ namespace flotsam::continuum
     double       linear_tolerance;
     double       packing_tolerance;
     double       dilute_limit;
+    bool         medium_continuity_defect;
 
     // Void fraction of the packed bed, eps_g* = 1 - eps_m,max.
     double

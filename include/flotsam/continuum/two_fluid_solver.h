@@ -305,8 +305,15 @@ namespace flotsam::continuum
                              dealii::Vector<double>                     &cell_rhs) const;
     void
     assemble_pressure_matrix();
+    // u times the continuity defect of the medium on its momentum rows
+    // (two_fluid_steps.cc).
+    void
+    add_medium_continuity_defect(const dealii::FEValues<dim, dim>           &fv_s,
+                                 const std::array<unsigned int, (1u << dim)> &lid,
+                                 double                                      dt,
+                                 dealii::Vector<double>                     &cell_rhs) const;
     unsigned int
-    solve_momentum_predictor();
+    solve_momentum_predictor(double dt);
     unsigned int
     solve_pressure_correction(double dt);
     void
