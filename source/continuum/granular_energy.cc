@@ -1,5 +1,5 @@
-// The granular energy step of the two-fluid time step (NUMERICS.md step 6,
-// MODEL.md M7; doc/theory/kinetic_theory.md).
+// The granular energy step of the two-fluid time step (doc/theory/numerics.md
+// step 6, doc/theory/model.md M7; doc/theory/kinetic_theory.md).
 
 #include <deal.II/base/quadrature_lib.h>
 

@@ -57,7 +57,8 @@ namespace flotsam::continuum
                       Patterns::Selection("algebraic|constant|pde"),
                       "pde: the granular energy equation (M7) with Lun et "
                       "al.'s stresses (the reference model); algebraic: "
-                      "MFIX's local-equilibrium Theta (MODEL.md 3.1); "
+                      "MFIX's local-equilibrium Theta "
+                      "(doc/theory/model.md 3.1); "
                       "constant: Theta = 'constant granular temperature' "
                       "everywhere, with Lun et al.'s stresses [-].");
     prm.declare_entry("initial granular temperature", "1e-6",
@@ -81,7 +82,8 @@ namespace flotsam::continuum
                       Patterns::Selection("free slip|no slip|johnson jackson"),
                       "Medium velocity condition on the side walls: johnson "
                       "jackson is the partial slip of Johnson & Jackson "
-                      "(1987) with its granular energy flux (MODEL.md 3.3; "
+                      "(1987) with its granular energy flux "
+                      "(doc/theory/model.md 3.3; "
                       "with the algebraic or constant Theta only the slip "
                       "acts); free slip and no slip are adiabatic for Theta. "
                       "The medium has no slip on the distributor [-].");

@@ -1,5 +1,5 @@
 // The steps of one outer iteration of the two-fluid time step
-// (NUMERICS.md steps 3-5; doc/theory/two_fluid.md).
+// (doc/theory/numerics.md steps 3-5; doc/theory/two_fluid.md).
 
 #include <deal.II/base/quadrature_lib.h>
 
@@ -461,7 +461,8 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::assemble_pressure_matrix()
   {
     TimerOutput::Scope t(timer, "continuum: pressure matrix");
-    // Partial elimination of the drag per node (NUMERICS.md appendix).
+    // Partial elimination of the drag per node (doc/theory/numerics.md
+    // appendix).
     Vector n_dg(owned_s, comm), n_dm(owned_s, comm), n_amm(owned_s, comm);
     for (const auto i : owned_s)
       if (!constraints_s.is_constrained(i))
@@ -624,8 +625,8 @@ namespace flotsam::continuum
                 eg * ug_q[q] + em * um_q[q] + K * (Gp_q[q] - gp_q[q]);
               // Particles arriving displace gas and medium: summing the three
               // continuity equations, div(eps_g u_g + eps_m u_m) =
-              // -div(eps_p u_p) = d eps_p/dt (MODEL.md's (M6) has the
-              // opposite sign; tests/continuum/particle_displacement).
+              // -div(eps_p u_p) = d eps_p/dt, the constraint (M6) of
+              // doc/theory/model.md (tests/continuum/particle_displacement).
               const double         source =
                 (ep_q[q] - ep_old_q[q]) / eps_p_interval +
                 (manufactured ? manufactured_source(cell, q)[n_velocity_components] : 0.);
@@ -776,8 +777,9 @@ namespace flotsam::continuum
     // convergence, so capping its stiffness only changes the path, not the
     // result. Convection is upwinded (graph viscosity): the matrix is a
     // Z-matrix with column sums m_i/dt. No medium crosses the boundary (the
-    // outlet included: CASES.md's freeboard is tall enough that none should
-    // reach it), so the medium mass is conserved to the solver tolerance.
+    // outlet included: the freeboard of doc/cases.md is tall enough that
+    // none should reach it), so the medium mass is conserved to the solver
+    // tolerance.
     matrix_e = 0.;
     Vector rhs(owned_s, comm);
     LocalSum rhs_sum(relevant_s);

@@ -10,8 +10,9 @@ namespace flotsam::coupling
     prm.enter_subsection("coupling");
     prm.declare_entry("enabled", "true", Patterns::Bool(),
                       "Whether the particles and the continua exchange drag and "
-                      "volume (MODEL.md section 5). Without it the particles "
-                      "feel only gravity, contacts and walls [-].");
+                      "volume (doc/theory/model.md section 5). Without it "
+                      "the particles feel only gravity, contacts and walls "
+                      "[-].");
     prm.declare_entry("kernel radius", "2.5", Patterns::Double(0.5),
                       "Support radius of the kernel that spreads a particle's "
                       "volume and drag onto the mesh nodes, in particle "

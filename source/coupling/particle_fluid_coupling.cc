@@ -1,5 +1,6 @@
-// Field -> particle forces and particle -> field sources (MODEL.md section
-// 5, NUMERICS.md "Coupling details"; doc/theory/coupling.md).
+// Field -> particle forces and particle -> field sources
+// (doc/theory/model.md section 5, doc/theory/numerics.md "Coupling
+// details"; doc/theory/coupling.md).
 
 #include <deal.II/base/mpi.h>
 

@@ -280,8 +280,8 @@ namespace flotsam
     return gap < 2. * dt ? 0.5 * gap : dt;
   }
 
-  // NUMERICS.md steps 3-7; a rejected step is retried with half the step.
-  // Returns the step taken.
+  // doc/theory/numerics.md steps 3-7; a rejected step is retried with half the
+  // step. Returns the step taken.
   template <int dim>
   double
   Simulation<dim>::advance_continuum(double dt)
@@ -329,9 +329,9 @@ namespace flotsam
       }
   }
 
-  // NUMERICS.md step 1, with the fields of the continuum step just taken
-  // (the continuum goes first, so that a rejected continuum step never has
-  // to undo a sub-cycle).
+  // doc/theory/numerics.md step 1, with the fields of the continuum step just
+  // taken (the continuum goes first, so that a rejected continuum step never
+  // has to undo a sub-cycle).
   template <int dim>
   void
   Simulation<dim>::advance_particles(const double t_end)
@@ -345,8 +345,8 @@ namespace flotsam
     dem->advance_to(t_end);
   }
 
-  // NUMERICS.md step 2: the sub-cycle's averaged particle volume and drag
-  // for the next continuum step.
+  // doc/theory/numerics.md step 2: the sub-cycle's averaged particle volume
+  // and drag for the next continuum step.
   template <int dim>
   void
   Simulation<dim>::deposit_particle_sources()

@@ -1,5 +1,5 @@
-// Checkpoint and restart (VERIFICATION.md "Runs"): a coupled run stopped at
-// 0.05 s and resumed from its checkpoint to 0.1 s continues as the same run
+// Checkpoint and restart (doc/verification.md "Runs"): a coupled run stopped
+// at 0.05 s and resumed from its checkpoint to 0.1 s continues as the same run
 // does without the stop. In between, a resumed run that went on to 0.07 s
 // and was "killed" (its own checkpoint thrown away) leaves rows and a
 // snapshot after the checkpoint, which the final resume must replace. 10 light and 10 heavy particles of 6.7 mm fall onto

@@ -1,5 +1,5 @@
-// MFIX algebraic granular temperature (MODEL.md section 3.1): K1..K4, the
-// positive root sqrt(Theta) of
+// MFIX algebraic granular temperature (doc/theory/model.md section 3.1):
+// K1..K4, the positive root sqrt(Theta) of
 //   K4 eps_m Theta + K1 eps_m (tr D) sqrt(Theta) - (K2 (tr D)^2 + 2 K3 D:D) = 0,
 // and P_kin = K1 eps_m^2 Theta, mu = K3 eps_m sqrt(Theta),
 // lambda = K2 eps_m sqrt(Theta), for simple shear (tr D = 0), a compressing

@@ -1,6 +1,6 @@
-// Contact law (MODEL.md section 4, M11) against hand-computed values:
-// effective mass, eta_n from e_n, collision time, the force for a given
-// overlap and relative velocity, the tangential spring history and the
+// Contact law (doc/theory/model.md section 4, M11) against hand-computed
+// values: effective mass, eta_n from e_n, collision time, the force for a
+// given overlap and relative velocity, the tangential spring history and the
 // Coulomb cap. The reference numbers are computed here by other algebraic
 // routes than the implementation (or typed in from a hand calculation).
 

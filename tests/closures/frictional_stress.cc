@@ -1,7 +1,7 @@
 // Frictional pressure P* (MFIX form) and its derivative dP*/d eps_m, the
 // deviatoric strain-rate invariant I_2D and the Schaeffer (1987) frictional
-// viscosity with its 100 Pa s cap and the I_2D -> 0 guard (MODEL.md 3.1).
-// eps_g* = 0.4, phi = 30 deg.
+// viscosity with its 100 Pa s cap and the I_2D -> 0 guard (doc/theory/model.md
+// 3.1). eps_g* = 0.4, phi = 30 deg.
 //
 // Reference numbers: literals computed with /usr/bin/python3:
 //   P*      = 1e24*max(0,0.4-eg)**10

@@ -1,11 +1,11 @@
-// Gidaspow gas-solid drag (MODEL.md M8, M12): both branches, the drag
-// coefficient on both sides of Re = 1000, zero slip, the Huilin & Gidaspow
-// (2003) blended switch (continuity across eps_g = 0.8, where the sharp form
-// jumps), and D_gp = beta_gp / eps_p computed directly.
+// Gidaspow gas-solid drag (doc/theory/model.md M8, M12): both branches, the
+// drag coefficient on both sides of Re = 1000, zero slip, the Huilin &
+// Gidaspow (2003) blended switch (continuity across eps_g = 0.8, where the
+// sharp form jumps), and D_gp = beta_gp / eps_p computed directly.
 //
 // Reference numbers: literals computed with /usr/bin/python3 from the
-// formulas exactly as written in MODEL.md (each term carrying its eps_s
-// factor); the python expressions are given next to each literal.
+// formulas exactly as written in doc/theory/model.md (each term carrying its
+// eps_s factor); the python expressions are given next to each literal.
 // rho_g = 1.205 kg/m^3, mu_g = 1.8e-5 Pa s, d_m = 200 um.
 
 #include <flotsam/closures/drag.h>

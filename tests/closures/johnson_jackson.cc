@@ -1,5 +1,5 @@
 // Johnson & Jackson (1987) partial-slip wall closures in the MFIX form
-// (MODEL.md section 3.3): the slip coefficient c_w of
+// (doc/theory/model.md section 3.3): the slip coefficient c_w of
 //   mu_m du_slip/dn = -c_w u_slip
 // and the granular energy flux kappa_m dTheta/dn = production - dissipation,
 // at a dense and a dilute state. rho_m = 4200 kg/m^3, eps_m,max = 0.6,

@@ -1,13 +1,13 @@
 // Lun et al. (1984) granular pressure, viscosity, bulk term, conductivity and
-// collisional dissipation in the MFIX form (MODEL.md section 3.1), at a
-// dilute, a dense and a near-packing state, plus the beta = 0 limit
+// collisional dissipation in the MFIX form (doc/theory/model.md section 3.1),
+// at a dilute, a dense and a near-packing state, plus the beta = 0 limit
 // (mu* = mu_dil, kappa* = kappa_dil). d_m = 200 um, rho_m = 4200 kg/m^3,
 // e = 0.9, alpha = 1.6. The gas interaction enters as D = beta_gm/eps_m.
 //
 // Reference numbers: literals computed with /usr/bin/python3, writing every
-// formula of MODEL.md 3.1 out with beta = D*em (so the division by eps_m of
-// the formula is performed as written), g0 = cs(em) = (1-em/2)/(1-em)**3,
-// eta = 0.95, S = em*g:
+// formula of doc/theory/model.md 3.1 out with beta = D*em (so the division by
+// eps_m of the formula is performed as written),
+// g0 = cs(em) = (1-em/2)/(1-em)**3, eta = 0.95, S = em*g:
 //   P    = rho*em*th*(1+4*eta*em*g)
 //   mud  = 5/96*rho*d*sqrt(pi*th);  mub = 256/(5*pi)*mud*em*S
 //   mus  = rho*em*g*th*mud/(rho*S*th + 2*beta*mud/(rho*em))

@@ -1,7 +1,7 @@
-// Carnahan-Starling g0 and its regularisation (MODEL.md section 3.1):
-// values below the cap eps_c = eps_m,max - 0.005 = 0.595, value and slope
-// continuity at the cap, the linear extrapolation above it (finite even at
-// eps_m >= 1) and strict monotonicity on 0 <= eps_m <= 1.5.
+// Carnahan-Starling g0 and its regularisation (doc/theory/model.md section
+// 3.1): values below the cap eps_c = eps_m,max - 0.005 = 0.595, value and
+// slope continuity at the cap, the linear extrapolation above it (finite even
+// at eps_m >= 1) and strict monotonicity on 0 <= eps_m <= 1.5.
 //
 // Reference numbers: literals computed with /usr/bin/python3:
 //   cs(x)  = (1-x/2)/(1-x)**3

@@ -1,8 +1,8 @@
 // Syamlal (1987) medium-particle drag D_mp with the Lebowitz (1964) g0_mp
-// and the Gera et al. (2004) C1 P* term (MODEL.md M13), at a dilute, a dense
-// and a compacted (eps_g < eps_g* = 0.4) state. Magnetite d_m = 200 um,
-// rho_m = 4200 kg/m^3; coal d_p = 5 mm, rho_p = 1400 kg/m^3; e_mp = 0.9,
-// C_f = 0.1.
+// and the Gera et al. (2004) C1 P* term (doc/theory/model.md M13), at a
+// dilute, a dense and a compacted (eps_g < eps_g* = 0.4) state. Magnetite
+// d_m = 200 um, rho_m = 4200 kg/m^3; coal d_p = 5 mm, rho_p = 1400 kg/m^3;
+// e_mp = 0.9, C_f = 0.1.
 //
 // Reference numbers: literals computed with /usr/bin/python3, with
 //   leb(eg,em,ep,dm,dp) = 1/eg + 3*dm*dp*(em/dm + ep/dp)/(eg**2*(dm+dp))

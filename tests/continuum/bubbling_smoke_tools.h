@@ -1,5 +1,5 @@
 // The short bubbling run of bubbling_smoke.cc and bubbling_smoke_pde.cc
-// (VERIFICATION.md): a 0.1 m wide bed of 0.15 m at twice U_mf on 1 cm
+// (doc/verification.md): a 0.1 m wide bed of 0.15 m at twice U_mf on 1 cm
 // cells, to t_end, with the granular temperature model given. Checked:
 // eps_m stays in [0, eps_max + 0.02] at every step, the medium mass is
 // conserved to 1e-10, the bed expands, and the bottom pressure fluctuates

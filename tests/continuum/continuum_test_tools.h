@@ -117,7 +117,7 @@ namespace test
     return n_failed == 0 ? 0 : 1;
   }
 
-  // A bed built from parameter-file text (CASES.md sections), its mesh and
+  // A bed built from parameter-file text (doc/cases.md sections), its mesh and
   // the two-fluid solver; time stepping with the CFL limit and retries as
   // in the application.
   template <int dim>

@@ -7,7 +7,7 @@
 
 namespace test
 {
-  // Packed bed below minimum fluidization (VERIFICATION.md): at a
+  // Packed bed below minimum fluidization (doc/verification.md): at a
   // superficial velocity of 0.03 m/s (about half of U_mf) the medium stays
   // packed and the pressure drop over the bed equals Ergun's
   //   dP/H = 150 mu U eps_m^2 / (eps_g^3 d^2) + 1.75 rho_g U^2 eps_m / (eps_g^3 d)

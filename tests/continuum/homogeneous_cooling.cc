@@ -1,4 +1,4 @@
-// Homogeneous cooling (issue 4, VERIFICATION.md): a medium at rest filling
+// Homogeneous cooling (issue 4, doc/verification.md): a medium at rest filling
 // a closed box, without gravity or gas drag, keeps its fraction while its
 // granular temperature decays by collisions only,
 //   d Theta/dt = -gamma_m / (1.5 rho_m eps_m),  gamma_m = C Theta^{3/2},

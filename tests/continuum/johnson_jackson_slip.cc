@@ -29,8 +29,8 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const double eps = 0.3, theta = 1e-2, specularity = 0.05, force = 100., W = 0.001,
                H = 0.002;
-  // Lun et al. (1984) with beta = 0 (MODEL.md 3.1) and the wall slip
-  // coefficient, by hand.
+  // Lun et al. (1984) with beta = 0 (doc/theory/model.md 3.1) and the wall
+  // slip coefficient, by hand.
   double mu_m = 0., c_w = 0.;
   const auto hand_computed = [&](const flotsam::Parameters &prm) {
     const auto  &m = prm.fluid.medium;

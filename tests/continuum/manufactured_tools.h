@@ -1,10 +1,10 @@
-// Manufactured solutions for the continuum (VERIFICATION.md, MMS rungs):
+// Manufactured solutions for the continuum (doc/verification.md, MMS rungs):
 // exact fields, the sources that make them a steady solution of the
 // continuous equations the solver discretises, and a convergence study.
 // Not a test itself (no .output next to it).
 //
-// The sources are the residuals of MODEL.md (M2)-(M6), in the form the
-// solver implements them (doc/theory/two_fluid.md), at the exact fields:
+// The sources are the residuals of doc/theory/model.md (M2)-(M6), in the form
+// the solver implements them (doc/theory/two_fluid.md), at the exact fields:
 //   eps_k rho_k (u_k . grad) u_k - div tau_k + beta (u_k - u_l)
 //     + eps_k grad p [+ grad P_m] - eps_k rho_k g = f_k,
 //   div(eps_g u_g + eps_m u_m) = S,

@@ -1,4 +1,4 @@
-// Gas-only manufactured solution (VERIFICATION.md, single-phase MMS): a
+// Gas-only manufactured solution (doc/verification.md, single-phase MMS): a
 // steady, divergence-free vortex with pressure in the unit square, no
 // medium, velocities imposed on the whole boundary. At Re = rho U L / mu
 // = 1e-2 the flow is viscous, so the graph viscosity that upwinds the

@@ -1,5 +1,5 @@
 // Two-fluid manufactured solution with a prescribed variable medium
-// fraction (VERIFICATION.md): eps_m = 0.3 + 0.1 sin(pi x) sin(pi y) held
+// fraction (doc/verification.md): eps_m = 0.3 + 0.1 sin(pi x) sin(pi y) held
 // fixed, gas and medium velocities that differ (so the Gidaspow drag
 // couples them), a pressure, the Lun stress and kinetic pressure at a
 // constant granular temperature, in the unit square with both velocities

@@ -1,6 +1,6 @@
 // Gas-only channel with the production boundary conditions
-// (VERIFICATION.md, Poiseuille): uniform gas inflow U at the inlet, no slip
-// on the side walls, the pressure outlet, no medium. Away from the inlet
+// (doc/verification.md, Poiseuille): uniform gas inflow U at the inlet, no
+// slip on the side walls, the pressure outlet, no medium. Away from the inlet
 // and the outlet the steady flow is plane Poiseuille flow,
 //   u_y = (3/2) U (1 - xi^2), xi = 2 x / W - 1,  dp/dy = -12 mu U / W^2,
 // written here independently of the solver. Measured in the middle fifth

@@ -1,6 +1,6 @@
-// Fields through mesh adaptation (NUMERICS.md "Adaptivity"): a bubbling bed
-// is adapted every 0.04 s by the eps_m-jump indicator (refine 30 %,
-// coarsen 30 %, one level) and keeps running on the meshes with hanging
+// Fields through mesh adaptation (doc/theory/numerics.md "Adaptivity"): a
+// bubbling bed is adapted every 0.04 s by the eps_m-jump indicator (refine
+// 30 %, coarsen 30 %, one level) and keeps running on the meshes with hanging
 // nodes. After every transfer: eps_m in [0, eps_max + 0.02], the mass
 // equal to the mass before it to 1e-12 (the coarsening defect, printed,
 // is corrected), and over the whole run the mass conserved to 1e-10.

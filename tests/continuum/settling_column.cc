@@ -1,4 +1,4 @@
-// Settling column (VERIFICATION.md): medium at eps_m = 0.3 released in
+// Settling column (doc/verification.md): medium at eps_m = 0.3 released in
 // still gas (no inflow) settles into a packed bed. Checked: eps_m stays in
 // [0, eps_max + 0.02] at every step, the medium mass is conserved to 1e-10
 // relative, and the packed height equals initial mass / (rho_m eps_max W)

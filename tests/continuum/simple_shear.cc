@@ -69,7 +69,7 @@ main(int argc, char **argv)
       return std::shared_ptr<const flotsam::continuum::ManufacturedSolution<2>>(m);
     });
 
-  // Lun et al. (1984) with beta = 0 (MODEL.md 3.1), by hand.
+  // Lun et al. (1984) with beta = 0 (doc/theory/model.md 3.1), by hand.
   const auto  &m     = bed.prm.fluid.medium;
   const double e = m.restitution, eta = 0.5 * (1. + e), rho = m.density, d = m.diameter;
   const double g0    = (1. - 0.5 * eps) / std::pow(1. - eps, 3);

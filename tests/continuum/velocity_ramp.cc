@@ -1,10 +1,10 @@
-// Velocity ramp through minimum fluidization (VERIFICATION.md): the
+// Velocity ramp through minimum fluidization (doc/verification.md): the
 // superficial gas velocity is raised in stages; each stage is held until
 // the bed is steady (packed) or statistically steady (fluidized) and its
 // pressure drop averaged. Below U_mf the pressure drop grows in proportion
 // to U (Ergun); above it, it stays at the bed weight per area (within 2 %).
 // U_mf, where the Ergun line of the packed stages meets the weight, is
-// compared with Ergun's own value for eps_mf = 0.4, 0.064 m/s (CASES.md),
+// compared with Ergun's own value for eps_mf = 0.4, 0.064 m/s (doc/cases.md),
 // within 15 %.
 
 #include "continuum_test_tools.h"

@@ -1,4 +1,4 @@
-// Archimedes check (VERIFICATION.md, coupling): in a gently fluidized
+// Archimedes check (doc/verification.md, coupling): in a gently fluidized
 // medium (4200 kg/m^3 at eps_m ~ 0.5, an emulsion of about 2100 kg/m^3), a
 // coal particle of 1400 kg/m^3 rises and one of 3500 kg/m^3 sinks. Both
 // start at rest at mid-height of the bed, side by side. The buoyancy is

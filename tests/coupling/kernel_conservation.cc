@@ -1,4 +1,4 @@
-// Kernel exactness and the momentum invariant (VERIFICATION.md, coupling):
+// Kernel exactness and the momentum invariant (doc/verification.md, coupling):
 // particles moving through a bed (at a corner, against a wall, on the edge
 // of a refined region with hanging nodes, and across the partition in the
 // mpirun=2 variant) are deposited after one coupled step. Checked, each

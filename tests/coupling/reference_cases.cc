@@ -1,6 +1,6 @@
-// The four reference cases (VERIFICATION.md, runs): each parameter file of
+// The four reference cases (doc/verification.md, runs): each parameter file of
 // parameter_files/ starts, runs three continuum steps with its particles
-// coupled, and writes the output contract of CASES.md. Checked per case:
+// coupled, and writes the output contract of doc/cases.md. Checked per case:
 // the files exist, timeseries.csv has every contract column, and in its
 // last row the continuum and fluid-force columns are finite (the coupling
 // acted), the pressure drop is positive and eps_m stays in [0, 0.61]; the

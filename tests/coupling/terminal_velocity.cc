@@ -1,4 +1,4 @@
-// One particle settling in the gas alone (VERIFICATION.md, coupling): a
+// One particle settling in the gas alone (doc/verification.md, coupling): a
 // 6.7 mm particle of 2000 kg/m^3 released at rest in a column of still,
 // viscous gas (0.1 Pa s, so that it reaches its terminal velocity, about
 // 0.5 m/s, within 0.1 m; relaxation time 0.05 s) with no medium. At the

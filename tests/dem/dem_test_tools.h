@@ -23,8 +23,8 @@
 
 namespace test
 {
-  // The reference contact parameters of MODEL.md section 4, one density
-  // class of 1400 kg/m^3, no friction.
+  // The reference contact parameters of doc/theory/model.md section 4, one
+  // density class of 1400 kg/m^3, no friction.
   inline flotsam::dem::DEMParameters
   reference_parameters()
   {

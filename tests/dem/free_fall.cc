@@ -1,4 +1,4 @@
-// DEM free fall (VERIFICATION.md, DEM): one particle thrown upwards and
+// DEM free fall (doc/verification.md, DEM): one particle thrown upwards and
 // sideways under gravity, far from the walls. Velocity Verlet integrates a
 // constant force exactly, so position and velocity match
 // x0 + v0 t + g t^2/2 and v0 + g t to round-off (tolerance 1e-9 relative,

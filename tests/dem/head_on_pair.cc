@@ -1,4 +1,4 @@
-// DEM head-on pair (VERIFICATION.md, DEM): two particles of different
+// DEM head-on pair (doc/verification.md, DEM): two particles of different
 // density classes (1400 and 2700 kg/m^3, reference contact law, no
 // gravity) collide head-on along an oblique line u = (0.6, 0.8), at
 // +0.6 u and -0.4 u m/s.

@@ -1,4 +1,4 @@
-// DEM oblique impact on the floor with friction (VERIFICATION.md, DEM):
+// DEM oblique impact on the floor with friction (doc/verification.md, DEM):
 // reference contact law (k_t = 2/7 k_n, eta_t = eta_n/2, e_n = 0.9), no
 // gravity, normal impact speed v_n = 1 m/s, no initial spin; a sweep of 10
 // entry phases over a DEM step (see wall_bounce.cc) at the default 20 DEM

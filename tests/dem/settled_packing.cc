@@ -1,4 +1,4 @@
-// DEM settled packing under gravity (VERIFICATION.md, DEM): 2 x 50
+// DEM settled packing under gravity (doc/verification.md, DEM): 2 x 50
 // particles (1400 and 2700 kg/m^3) placed by random_particle_seeds in a
 // 0.1 m x 0.2 m bed (static bed height 0, 10 x 20 cells of 0.01 m, larger
 // than d + skin = 7.4e-3 m), released at rest and settled for 0.8 s,

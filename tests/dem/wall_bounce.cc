@@ -1,4 +1,4 @@
-// DEM wall bounce (VERIFICATION.md, DEM): no gravity, reference contact
+// DEM wall bounce (doc/verification.md, DEM): no gravity, reference contact
 // parameters (k_n = 1e5 N/m, e_n = 0.9, d = 6.7e-3 m, 1400 kg/m^3). Three
 // particles approach the floor and the two side walls at 1 m/s (the floor
 // one with a tangential velocity, which friction 0 must leave alone).

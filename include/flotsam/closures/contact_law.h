@@ -6,8 +6,8 @@
 #include <cmath>
 
 // Linear spring-dashpot contact law (Cundall & Strack 1979) with the damping
-// chosen to reproduce a restitution coefficient exactly (MODEL.md M11).
-// See doc/theory/dem.md.
+// chosen to reproduce a restitution coefficient exactly (doc/theory/model.md
+// M11). See doc/theory/dem.md.
 namespace flotsam::closures
 {
   inline double

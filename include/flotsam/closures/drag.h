@@ -3,8 +3,9 @@
 
 #include <cmath>
 
-// Interphase momentum exchange closures (MODEL.md sections 3.2 and 5, M8 and
-// M13). Pure functions, SI units throughout. See doc/theory/closures.md.
+// Interphase momentum exchange closures (doc/theory/model.md sections 3.2 and
+// 5, M8 and M13). Pure functions, SI units throughout. See
+// doc/theory/closures.md.
 //
 // Units: a momentum exchange coefficient beta multiplies a velocity
 // difference to give a force per unit mixture volume, so
@@ -102,9 +103,9 @@ namespace flotsam::closures
 
   // Gidaspow drag per unit volume of the solid phase it acts on,
   // D = beta / eps_s [kg/(m^3 s)], computed without dividing by eps_s
-  // (MODEL.md section 5: every term of beta_Gidaspow carries one factor of
-  // eps_s, which cancels). For a DEM particle this is D_gp of M12, with d its
-  // own diameter, eps_g the total gas fraction and w = |u_g - v_i|.
+  // (doc/theory/model.md section 5: every term of beta_Gidaspow carries one
+  // factor of eps_s, which cancels). For a DEM particle this is D_gp of M12,
+  // with d its own diameter, eps_g the total gas fraction and w = |u_g - v_i|.
   inline double
   gidaspow_drag_per_solid_volume(const double         eps_g,
                                  const double         slip,
@@ -157,7 +158,8 @@ namespace flotsam::closures
     double restitution          = 0.9; // e_mp [-]
     double friction_coefficient = 0.1; // C_f [-]
     // Gera et al. (2004) hindrance coefficient C1 [s/m^2] (SI; MFIX's
-    // recommended 0.3 in CGS is 3000 s/m^2). Default 0 as in MODEL.md.
+    // recommended 0.3 in CGS is 3000 s/m^2). Default 0 as in
+    // doc/theory/model.md.
     double hindrance_coefficient = 0.;
   };
 

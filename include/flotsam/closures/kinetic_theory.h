@@ -7,8 +7,8 @@
 #include <cmath>
 
 // Kinetic theory of granular flow, frictional stress and Johnson-Jackson wall
-// closures for the medium (MODEL.md sections 3.1 and 3.3). Pure functions,
-// SI units: Theta [m^2/s^2], pressures [Pa], viscosities [Pa s],
+// closures for the medium (doc/theory/model.md sections 3.1 and 3.3). Pure
+// functions, SI units: Theta [m^2/s^2], pressures [Pa], viscosities [Pa s],
 // conductivity kappa [kg/(m s)], dissipation gamma [W/m^3 = kg/(m s^3)].
 // See doc/theory/closures.md.
 namespace flotsam::closures
@@ -214,7 +214,7 @@ namespace flotsam::closures
   // Schaeffer (1987), J. Differential Equations 66:19, frictional viscosity
   // [Pa s]:
   //   mu_fr = min(P* sin(phi) / (2 sqrt(I_2D)), mu_fr,max),
-  // phi the angle of internal friction [rad] (30 deg in MODEL.md),
+  // phi the angle of internal friction [rad] (30 deg in doc/theory/model.md),
   // mu_fr,max = 100 Pa s (MFIX's 1000 poise). The cap is tested before
   // dividing, so I_2D -> 0 (including I_2D = 0) returns the cap when
   // P* > 0, and P* = 0 returns 0.
@@ -313,8 +313,8 @@ namespace flotsam::closures
 
   // --------------------------------------------- Johnson & Jackson walls
   // Johnson & Jackson (1987), J. Fluid Mech. 176:67, partial-slip wall
-  // conditions in the MFIX form (MODEL.md section 3.3), with specularity
-  // phi' and particle-wall restitution e_w.
+  // conditions in the MFIX form (doc/theory/model.md section 3.3), with
+  // specularity phi' and particle-wall restitution e_w.
 
   // Slip coefficient c_w [kg/(m^2 s)] of
   //   mu_m d u_slip / d n = -c_w u_slip,

@@ -7,7 +7,7 @@
 
 namespace flotsam::continuum
 {
-  // A steady manufactured solution for verification (VERIFICATION.md,
+  // A steady manufactured solution for verification (doc/verification.md,
   // "MMS"): the solver imposes its velocities on every boundary (the medium
   // at the side walls excepted if medium_walls_follow_wall_model), starts
   // from its pressure and medium fraction, and adds its sources to the

@@ -24,8 +24,9 @@ namespace flotsam::continuum
     johnson_jackson
   };
 
-  // The gas and medium continua (MODEL.md sections 2, 3) and the settings
-  // of their solver (NUMERICS.md); sections gas, medium and continuum.
+  // The gas and medium continua (doc/theory/model.md sections 2, 3) and the
+  // settings of their solver (doc/theory/numerics.md); sections gas, medium
+  // and continuum.
   struct TwoFluidParameters
   {
     bool enabled;

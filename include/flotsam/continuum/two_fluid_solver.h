@@ -54,7 +54,7 @@ namespace flotsam::continuum
     std::string  failure; // why the step was rejected, empty if accepted
   };
 
-  // The timeseries.csv columns of the continuum (CASES.md).
+  // The timeseries.csv columns of the continuum (doc/cases.md).
   struct ContinuumDiagnostics
   {
     double p_bottom_centre;   // relative to the outlet [Pa]
@@ -65,11 +65,11 @@ namespace flotsam::continuum
     double eps_m_min, eps_m_max;
   };
 
-  // Gas and medium as two interpenetrating continua (MODEL.md M2-M6) on
-  // equal-order Q1 elements; the time step is the pressure correction of
-  // NUMERICS.md with partial elimination of the drag, and the medium
-  // fraction is transported by a bounded low-order algebraic scheme with
-  // the frictional pressure implicit (doc/theory/two_fluid.md).
+  // Gas and medium as two interpenetrating continua (doc/theory/model.md
+  // M2-M6) on equal-order Q1 elements; the time step is the pressure
+  // correction of doc/theory/numerics.md with partial elimination of the drag,
+  // and the medium fraction is transported by a bounded low-order algebraic
+  // scheme with the frictional pressure implicit (doc/theory/two_fluid.md).
   //
   // Particle sources (issue 5) enter through particle_sources(): nodal
   // eps_p and, per velocity component, an implicit drag coefficient and an
@@ -117,7 +117,7 @@ namespace flotsam::continuum
       prm.inlet_superficial_velocity = U;
     }
 
-    // Adds the output contract's fields (CASES.md) to data_out.
+    // Adds the output contract's fields (doc/cases.md) to data_out.
     void
     add_fields(dealii::DataOut<dim, dim> &data_out) const;
 
@@ -305,7 +305,8 @@ namespace flotsam::continuum
     Vector theta, theta_old, p_kinetic, solid_pressure, beta_gm;
     // Lumped quantities of the current momentum system (ghosted).
     // Per unit volume: a_k = eps_k rho_k / dt, the drag beta_gm, and the
-    // partial-elimination coefficients d_g, d_m (NUMERICS.md appendix).
+    // partial-elimination coefficients d_g, d_m (doc/theory/numerics.md
+    // appendix).
     Vector lumped_volume, inertia_gas, inertia_medium, correction_gas,
       correction_medium, medium_diagonal;
     Vector pressure_correction;

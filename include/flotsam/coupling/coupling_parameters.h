@@ -7,8 +7,8 @@
 
 namespace flotsam::coupling
 {
-  // The 'coupling' section (CASES.md): the DEM particles and the continua
-  // exchange drag and volume (MODEL.md section 5).
+  // The 'coupling' section (doc/cases.md): the DEM particles and the continua
+  // exchange drag and volume (doc/theory/model.md section 5).
   struct CouplingParameters
   {
     bool enabled = true;

@@ -34,8 +34,8 @@ namespace flotsam::coupling
   using dealii::Tensor;
 
   // The forces of the continua on one particle, averaged over the last DEM
-  // sub-cycle [N] (MODEL.md section 5): gas drag and medium drag (the
-  // parts of M12 and M13 proportional to the slip) and the pressure force
+  // sub-cycle [N] (doc/theory/model.md section 5): gas drag and medium drag
+  // (the parts of M12 and M13 proportional to the slip) and the pressure force
   // -V grad p.
   template <int dim>
   struct ParticleFluidForces
@@ -47,7 +47,7 @@ namespace flotsam::coupling
     double presence = 1.;
   };
 
-  // The bridge between the DEM and the continua (ARCHITECTURE.md): the
+  // The bridge between the DEM and the continua (doc/architecture.md): the
   // fields at each particle (evaluated from the nodal values of its cell,
   // cached until it leaves the cell or the continuum advances) give the DEM
   // its fluid forces every sub-step, and the particles' volume and drag,

@@ -89,10 +89,11 @@ namespace flotsam::dem
     evaluate(const ParticleState<dim> &state, FluidForces<dim> &forces) = 0;
   };
 
-  // The discrete element model of MODEL.md section 4. Particles are owned by
-  // a deal.II ParticleHandler (sorting into cells, MPI ownership, ghosts,
-  // mesh changes, output); between re-sorts the time steps run on contiguous
-  // arrays with Verlet neighbour lists built from cell neighbourhoods.
+  // The discrete element model of doc/theory/model.md section 4. Particles are
+  // owned by a deal.II ParticleHandler (sorting into cells, MPI ownership,
+  // ghosts, mesh changes, output); between re-sorts the time steps run on
+  // contiguous arrays with Verlet neighbour lists built from cell
+  // neighbourhoods.
   template <int dim>
   class DEMSolver
   {

@@ -25,7 +25,7 @@ namespace flotsam::diagnostics
     parse_parameters(dealii::ParameterHandler &prm);
   };
 
-  // The columns of timeseries.csv (CASES.md contract, in that order, then
+  // The columns of timeseries.csv (doc/cases.md contract, in that order, then
   // flotsam's own) for the given density classes.
   std::vector<std::string>
   timeseries_columns(const std::vector<double> &densities);
@@ -39,7 +39,7 @@ namespace flotsam::diagnostics
   std::map<std::string, double>
   particle_timeseries_values(const dem::DEMSolver<dim> &dem);
 
-  // The fluid-force columns per density class (CASES.md): the mean
+  // The fluid-force columns per density class (doc/cases.md): the mean
   // vertical gas drag, medium drag and pressure force of the last DEM
   // sub-cycle and their sum, and the mean magnitudes of the two drags, each
   // divided by the particle weight m g; collective.

@@ -22,7 +22,7 @@
 namespace flotsam
 {
   // One run: owns the mesh and the physics, and the order of operations
-  // (NUMERICS.md "Reference time step").
+  // (doc/theory/numerics.md "Reference time step").
   template <int dim>
   class Simulation
   {
