@@ -27,7 +27,7 @@ namespace flotsam::continuum
   // the residual of the rows as assembled can give.
   template <int dim>
   MomentumBudget
-  TwoFluidSolver<dim>::evaluate_momentum_budget() const
+  TwoFluidSolver<dim>::evaluate_momentum_budget(const double dt) const
   {
     MomentumBudget     b;
     constexpr unsigned int n_nodes = 1u << dim;
@@ -90,6 +90,15 @@ namespace flotsam::continuum
                                  (value_at(fv_s, ug_old_v, q) * gug[y]) * JxW;
               b.convection[1] -= f_old.medium_momentum * prm.medium.density *
                                  (value_at(fv_s, um_old_v, q) * gum[y]) * JxW;
+              // With the continuity defect subtracted, the medium's
+              // convection becomes the change of mass times u
+              // (add_medium_continuity_defect).
+              if (prm.medium_continuity_defect)
+                b.convection[1] -=
+                  prm.medium.density *
+                    (value_at(fv_s, um_v, q)[y] * (f.medium_momentum - f_old.medium_momentum) / dt -
+                     f_old.medium_momentum * (value_at(fv_s, um_old_v, q) * gum[y])) *
+                    JxW;
             }
         }
 

@@ -289,7 +289,7 @@ namespace flotsam::continuum
     // Evaluated before the step is accepted, while t^n is still at hand
     // (collective).
     MomentumBudget
-    evaluate_momentum_budget() const;
+    evaluate_momentum_budget(double dt) const;
     MomentumBudget last_budget;
     void
     keep_constrained_rows(
