@@ -543,7 +543,7 @@ namespace flotsam::continuum
           {
             report.accepted              = true;
             report.clipped_mass_fraction = clipped_mass_fraction;
-            last_budget                  = evaluate_momentum_budget();
+            last_budget                  = evaluate_momentum_budget(dt);
             accept_new_state();
             return report;
           }

@@ -1,0 +1,79 @@
+// A gently fluidized emulsion (doc/verification.md): a narrow column at
+// 1.1 U_mf with free-slip walls for both phases, so that no wall strip and
+// no bubble carries any of the bed. The time-mean pressure drop over
+// 0.5-1 s must equal the weight of the medium plus the gas column within
+// 0.5 %, on 10 mm and on 5 mm cells: a boundary or discretisation
+// artefact shows as an excess that grows with the cell size. (Before the
+// medium's continuity defect was subtracted from its momentum, the excess
+// was 8.8 % on 10 mm and 3.3 % on 5 mm cells; doc/theory/momentum_budget.md.)
+// The momentum budget of both continua must close in every step.
+
+#include "continuum_test_tools.h"
+
+#include <algorithm>
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  for (const unsigned int cells_across : {5u, 10u})
+    {
+      test::ContinuumBed<2> bed(R"(
+        subsection time stepping
+          set initial time step = 1e-4
+          set maximum time step = 1e-3
+        end
+        subsection geometry
+          set width  = 0.05
+          set height = 0.4
+          set cells  = )" + std::to_string(cells_across) + ", " +
+                                std::to_string(8 * cells_across) + R"(
+        end
+        subsection gas
+          set inlet superficial velocity = 0.07
+          set wall model = free slip
+        end
+        subsection medium
+          set initial bed height = 0.2
+          set granular temperature model = pde
+          set wall model = free slip
+        end
+        subsection continuum
+          set linear solver tolerance = 1e-7
+        end
+      )");
+      const double width = bed.prm.geometry.width;
+      const double g     = 9.81;
+      const double h_mm  = 1e3 * width / cells_across;
+
+      double dp_sum = 0., gas_weight_sum = 0., duration = 0., worst_imbalance = 0.;
+      double last = bed.time;
+      bed.run_to(1.0, [&] {
+        const double dt = bed.time - last;
+        last            = bed.time;
+        const auto  &b  = bed.solver->momentum_budget();
+        const double weight = -(b.medium_weight + b.weight[0]);
+        worst_imbalance =
+          std::max({worst_imbalance, std::abs(b.phase_sum(0)) / weight,
+                    std::abs(b.phase_sum(1)) / weight});
+        if (bed.time > 0.5)
+          {
+            dp_sum += bed.solver->diagnostics().pressure_drop * dt;
+            gas_weight_sum -= b.weight[0] / width * dt;
+            duration += dt;
+          }
+      });
+      const double medium_weight = bed.solver->diagnostics().medium_mass * g / width;
+      const double reference     = medium_weight + gas_weight_sum / duration;
+      test::out() << h_mm << " mm cells: medium weight " << std::setprecision(5)
+                  << medium_weight << " Pa, gas column " << gas_weight_sum / duration
+                  << " Pa" << std::endl;
+      test::check_relative(std::to_string(int(h_mm)) +
+                             " mm cells: time-mean pressure drop [Pa] vs weight",
+                           dp_sum / duration, reference, 0.005, 5);
+      test::check_below(std::to_string(int(h_mm)) +
+                          " mm cells: largest budget imbalance of a step / weight",
+                        worst_imbalance, 1e-4);
+    }
+  return test::exit_code();
+}
