@@ -10,6 +10,9 @@
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_precondition.h>
 
+#include <Epetra_CrsMatrix.h>
+#include <Epetra_Vector.h>
+
 #include <flotsam/closures/drag.h>
 #include <flotsam/closures/kinetic_theory.h>
 #include <flotsam/continuum/manufactured_solution.h>
@@ -340,6 +343,8 @@ namespace flotsam::continuum
 
     momentum_rhs_fixed = rhs;
     momentum_preconditioner.initialize(matrix_v);
+    momentum_diagonal = std::make_unique<Epetra_Vector>(matrix_v.trilinos_matrix().RowMap());
+    matrix_v.trilinos_matrix().ExtractDiagonalCopy(*momentum_diagonal);
   }
 
   // Johnson & Jackson (1987) wall shear: the traction -c_w u_slip on the
@@ -452,57 +457,88 @@ namespace flotsam::continuum
   // (doc/theory/momentum_budget.md). Subtracting u times the continuity
   // defect (as OpenFOAM's multiphase solvers do, Rusche 2002) makes the
   // inertia and convection add up to the change of the medium momentum
-  // carried by the transport's eps_m: for node v the defect is
-  //   rho/dt int phi_v (eps^k - eps^n) - int eps^n rho u^n . grad phi_v,
-  // lagged by one outer iteration (eps^k, u^k the current iterate), so
-  // that at convergence it holds with eps^{n+1} and u^{n+1}.
+  // carried by the transport's eps_m. For node v the defect is
+  //   delta_v = rho/dt int phi_v (eps^k - eps^n) - int eps^n rho u^n . grad phi_v,
+  // with eps^k of the current iterate, so that at convergence it holds with
+  // eps^{n+1}. Where delta_v > 0 (medium arriving) the term delta_v u_v is
+  // implicit, on the diagonal of the momentum matrix (the preconditioner of
+  // the step's first iteration serves); where it is negative it is lagged
+  // on the right side, which is stable since then |delta_v| is below the
+  // node's inertia. (Lagged everywhere, a node filling from the dilute
+  // limit diverged: its delta is many times its inertia.)
   template <int dim>
   void
-  TwoFluidSolver<dim>::add_medium_continuity_defect(
-    const FEValues<dim>                         &fv_s,
-    const std::array<unsigned int, (1u << dim)> &lid,
-    const double                                 dt,
-    dealii::Vector<double>                      &cell_rhs) const
+  TwoFluidSolver<dim>::add_medium_continuity_defect(const double dt,
+                                                    LocalSum    &rhs_sum)
   {
     constexpr unsigned int n_nodes = 1u << dim;
-    const unsigned int     n_q     = fv_s.n_quadrature_points;
-    std::array<double, n_nodes>         e_v, e_old_v, ep_v, defect;
-    std::array<Tensor<1, dim>, n_nodes> um_v, um_old_v;
+    Vector defect;
+    defect.reinit(owned_s, relevant_s, comm, /*vector_writable=*/true);
+    LocalSum defect_sum(relevant_s);
+    const QGauss<dim> quad(2);
+    FEValues<dim>     fv_s(mapping, fe_scalar, quad,
+                       update_values | update_gradients | update_JxW_values);
+    std::array<double, n_nodes>         e_v, e_old_v, ep_v;
+    std::array<Tensor<1, dim>, n_nodes> um_old_v;
     const double *e_l = local_values(eps_m), *e_old_l = local_values(eps_m_old),
                  *ep_l = local_values(sources.eps_p), *u_l = local_values(u),
                  *u_old_l = local_values(u_old);
-    for (unsigned int v = 0; v < n_nodes; ++v)
-      {
-        e_v[v]     = e_l[lid[v]];
-        e_old_v[v] = e_old_l[lid[v]];
-        ep_v[v]    = ep_l[lid[v]];
-        const auto &vl = node_velocity_lids[lid[v]];
-        for (unsigned int a = 0; a < dim; ++a)
-          {
-            um_v[v][a]     = u_l[vl[dim + a]];
-            um_old_v[v][a] = u_old_l[vl[dim + a]];
-          }
-        defect[v] = 0.;
-      }
     const double rho = prm.medium.density;
-    for (unsigned int q = 0; q < n_q; ++q)
-      {
-        const double ep    = value_at(fv_s, ep_v, q);
-        const double e_new = phase_fractions(value_at(fv_s, e_v, q), ep).medium_momentum;
-        const double e_old =
-          phase_fractions(value_at(fv_s, e_old_v, q), ep).medium_momentum;
-        const Tensor<1, dim> mass_flux = e_old * rho * value_at(fv_s, um_old_v, q);
-        for (unsigned int v = 0; v < n_nodes; ++v)
-          defect[v] += (rho / dt * (e_new - e_old) * fv_s.shape_value(v, q) -
-                        mass_flux * fv_s.shape_grad(v, q)) *
-                       fv_s.JxW(q);
-      }
-    for (unsigned int i = 0; i < cell_rhs.size(); ++i)
-      {
-        const auto [c, v] = fe_velocity.system_to_component_index(i);
-        if (c >= dim)
-          cell_rhs(i) -= defect[v] * um_v[v][c - dim];
-      }
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fv_s.reinit(cell);
+          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
+          for (unsigned int v = 0; v < n_nodes; ++v)
+            {
+              e_v[v]     = e_l[lid[v]];
+              e_old_v[v] = e_old_l[lid[v]];
+              ep_v[v]    = ep_l[lid[v]];
+              const auto &vl = node_velocity_lids[lid[v]];
+              for (unsigned int a = 0; a < dim; ++a)
+                um_old_v[v][a] = u_old_l[vl[dim + a]];
+            }
+          for (unsigned int q = 0; q < quad.size(); ++q)
+            {
+              const double ep = value_at(fv_s, ep_v, q);
+              const double e_new =
+                phase_fractions(value_at(fv_s, e_v, q), ep).medium_momentum;
+              const double e_old =
+                phase_fractions(value_at(fv_s, e_old_v, q), ep).medium_momentum;
+              const Tensor<1, dim> mass_flux = e_old * rho * value_at(fv_s, um_old_v, q);
+              for (unsigned int v = 0; v < n_nodes; ++v)
+                defect_sum[lid[v]] +=
+                  (rho / dt * (e_new - e_old) * fv_s.shape_value(v, q) -
+                   mass_flux * fv_s.shape_grad(v, q)) *
+                  fv_s.JxW(q);
+            }
+        }
+    defect_sum.add_to(defect, constraints_s);
+
+    // deal.II 9.4 gives only const access to the Epetra matrix; replacing
+    // the diagonal keeps its pattern and the wrapper's state valid.
+    auto &matrix = const_cast<Epetra_CrsMatrix &>(matrix_v.trilinos_matrix());
+    Epetra_Vector  diagonal(*momentum_diagonal);
+    const auto    &rows = matrix.RowMap();
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          const unsigned int k     = relevant_s.index_within_set(i);
+          const double       delta = defect(i);
+          for (unsigned int a = 0; a < dim; ++a)
+            {
+              const types::global_dof_index dof = node_velocity_dofs[k][dim + a];
+              if (constraints_v.is_constrained(dof))
+                continue;
+              if (delta > 0.)
+                diagonal[rows.LID(static_cast<TrilinosWrappers::types::int_type>(dof))] +=
+                  delta;
+              else
+                rhs_sum[node_velocity_lids[k][dim + a]] -=
+                  delta * u_l[node_velocity_lids[k][dim + a]];
+            }
+        }
+    matrix.ReplaceDiagonalValues(diagonal);
   }
 
   // Right side of the momentum predictor: the fixed part plus the pressure,
@@ -527,8 +563,6 @@ namespace flotsam::continuum
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
           cell_rhs = 0.;
           add_pressure_and_gravity(fv_s, lid, cell_rhs);
-          if (prm.medium_continuity_defect)
-            add_medium_continuity_defect(fv_s, lid, dt, cell_rhs);
           if (manufactured)
             for (unsigned int q = 0; q < n_q; ++q)
               for (unsigned int i = 0; i < n_v; ++i)
@@ -544,6 +578,8 @@ namespace flotsam::continuum
               rhs_sum[node_velocity_lids[lid[v]][c]] += cell_rhs(i);
             }
         }
+    if (prm.medium_continuity_defect)
+      add_medium_continuity_defect(dt, rhs_sum);
     rhs_sum.add_to(rhs, constraints_v);
 
     Vector solution(owned_v, comm);

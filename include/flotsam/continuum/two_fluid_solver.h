@@ -45,8 +45,14 @@ namespace dealii
   }
 } // namespace dealii
 
+class Epetra_Vector;
+
 namespace flotsam::continuum
 {
+  namespace internal
+  {
+    class LocalSum;
+  }
   template <int dim>
   struct ManufacturedSolution;
 
@@ -305,13 +311,11 @@ namespace flotsam::continuum
                              dealii::Vector<double>                     &cell_rhs) const;
     void
     assemble_pressure_matrix();
-    // u times the continuity defect of the medium on its momentum rows
-    // (two_fluid_steps.cc).
+    // u times the continuity defect of the medium on its momentum rows:
+    // the implicit part onto the matrix diagonal, the lagged part into the
+    // right side (two_fluid_steps.cc).
     void
-    add_medium_continuity_defect(const dealii::FEValues<dim, dim>           &fv_s,
-                                 const std::array<unsigned int, (1u << dim)> &lid,
-                                 double                                      dt,
-                                 dealii::Vector<double>                     &cell_rhs) const;
+    add_medium_continuity_defect(double dt, internal::LocalSum &rhs_sum);
     unsigned int
     solve_momentum_predictor(double dt);
     unsigned int
@@ -391,6 +395,9 @@ namespace flotsam::continuum
     dealii::TrilinosWrappers::PreconditionILU momentum_preconditioner;
     dealii::TrilinosWrappers::PreconditionAMG pressure_preconditioner;
     Vector                                    momentum_rhs_fixed; // owned
+    // The diagonal of the step's momentum matrix as assembled (the
+    // continuity defect adds to it per outer iteration).
+    std::unique_ptr<Epetra_Vector>            momentum_diagonal;
 
     // State (ghosted): the iterate and the last accepted time level.
     Vector eps_m, eps_m_old, p, p_old, u, u_old;
