@@ -93,7 +93,7 @@ namespace flotsam::continuum
               // With the continuity defect subtracted, the medium's
               // convection becomes the change of mass times u
               // (add_medium_continuity_defect).
-              if (prm.medium_continuity_defect)
+              if (prm.medium_continuity_defect && !manufactured)
                 b.convection[1] -=
                   prm.medium.density *
                     (value_at(fv_s, um_v, q)[y] * (f.medium_momentum - f_old.medium_momentum) / dt -

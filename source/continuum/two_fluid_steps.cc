@@ -578,7 +578,9 @@ namespace flotsam::continuum
               rhs_sum[node_velocity_lids[lid[v]][c]] += cell_rhs(i);
             }
         }
-    if (prm.medium_continuity_defect)
+    // A manufactured solution holds eps_m instead of transporting it: there
+    // is no transport for the momentum to agree with.
+    if (prm.medium_continuity_defect && !manufactured)
       add_medium_continuity_defect(dt, rhs_sum);
     rhs_sum.add_to(rhs, constraints_v);
 

@@ -117,6 +117,39 @@ namespace test
     return n_failed == 0 ? 0 : 1;
   }
 
+  // The gently fluidized emulsion of uniform_emulsion.cc and
+  // coupling/buoyancy.cc: a 0.1 m x 0.4 m column with 0.2 m of medium at
+  // 1.1 U_mf (0.07 m/s), free slip for both phases at the walls, the
+  // granular energy PDE; cells_across cells over the width, square cells.
+  inline std::string
+  gently_fluidized_emulsion(const unsigned int cells_across)
+  {
+    return R"(
+      subsection time stepping
+        set initial time step = 1e-4
+        set maximum time step = 1e-3
+      end
+      subsection geometry
+        set width  = 0.1
+        set height = 0.4
+        set cells  = )" +
+           std::to_string(cells_across) + ", " + std::to_string(4 * cells_across) + R"(
+      end
+      subsection gas
+        set inlet superficial velocity = 0.07
+        set wall model = free slip
+      end
+      subsection medium
+        set initial bed height = 0.2
+        set granular temperature model = pde
+        set wall model = free slip
+      end
+      subsection continuum
+        set linear solver tolerance = 1e-7
+      end
+    )";
+  }
+
   // A bed built from parameter-file text (doc/cases.md sections), its mesh and
   // the two-fluid solver; time stepping with the CFL limit and retries as
   // in the application.

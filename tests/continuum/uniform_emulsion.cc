@@ -18,30 +18,7 @@ main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   for (const unsigned int cells_across : {5u, 10u})
     {
-      test::ContinuumBed<2> bed(R"(
-        subsection time stepping
-          set initial time step = 1e-4
-          set maximum time step = 1e-3
-        end
-        subsection geometry
-          set width  = 0.1
-          set height = 0.4
-          set cells  = )" + std::to_string(cells_across) + ", " +
-                                std::to_string(4 * cells_across) + R"(
-        end
-        subsection gas
-          set inlet superficial velocity = 0.07
-          set wall model = free slip
-        end
-        subsection medium
-          set initial bed height = 0.2
-          set granular temperature model = pde
-          set wall model = free slip
-        end
-        subsection continuum
-          set linear solver tolerance = 1e-7
-        end
-      )");
+      test::ContinuumBed<2> bed(test::gently_fluidized_emulsion(cells_across));
       const double width = bed.prm.geometry.width;
       const double g     = 9.81;
       const double h_mm  = 1e3 * width / cells_across;
