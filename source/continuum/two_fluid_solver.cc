@@ -389,13 +389,48 @@ namespace flotsam::continuum
 
   template <int dim>
   void
-  TwoFluidSolver<dim>::accept_new_state()
+  TwoFluidSolver<dim>::accept_new_state(const double displaced_share)
   {
     eps_m_old = eps_m;
     p_old     = p;
     u_old     = u;
     theta_old = theta;
-    sources.eps_p_old = sources.eps_p;
+    // eps_p_old is the particle volume the continua have made room for:
+    // a step displaces the share dt / max(interval, dt) of what is left, so
+    // that a shorter (retried) step displaces less, a longer one never
+    // more than the particles brought, and over the steps exactly what
+    // they brought (doc/theory/momentum_budget.md).
+    if (displaced_share >= 1.)
+      sources.eps_p_old = sources.eps_p;
+    else
+      {
+        Vector owned(owned_s, comm);
+        owned = sources.eps_p_old;
+        Vector change(owned_s, comm);
+        change = sources.eps_p;
+        change -= owned;
+        owned.add(displaced_share, change);
+        sources.eps_p_old = owned;
+      }
+  }
+
+  template <int dim>
+  double
+  TwoFluidSolver<dim>::displaced_volume(const double dt) const
+  {
+    // int (eps_p - eps_p_old) dx with Q1 fields is the lumped sum.
+    double change = 0.;
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        change += lumped_volume(i) * (sources.eps_p(i) - sources.eps_p_old(i));
+    return Utilities::MPI::sum(change, comm) * dt / displacement_time(dt);
+  }
+
+  template <int dim>
+  double
+  TwoFluidSolver<dim>::displacement_time(const double dt) const
+  {
+    return std::max(sources.eps_p_interval > 0. ? sources.eps_p_interval : dt, dt);
   }
 
   template <int dim>
@@ -544,7 +579,8 @@ namespace flotsam::continuum
             report.accepted              = true;
             report.clipped_mass_fraction = clipped_mass_fraction;
             last_budget                  = evaluate_momentum_budget(dt);
-            accept_new_state();
+            report.displaced_volume      = displaced_volume(dt);
+            accept_new_state(dt / displacement_time(dt));
             return report;
           }
         if (k == prm.max_nonlinear_iterations)

@@ -711,8 +711,7 @@ namespace flotsam::continuum
     // removes the checkerboard modes of equal-order pressure (a projection
     // stabilisation in the spirit of Rhie & Chow 1983 and Codina 2000).
     const Vector  nodal_grad_p = nodal_gradient(p);
-    const double  eps_p_interval =
-      sources.eps_p_interval > 0. ? sources.eps_p_interval : dt;
+    const double  eps_p_interval = displacement_time(dt);
     const double *p_l = local_values(p), *e_l = local_values(eps_m),
                  *ep_l = local_values(sources.eps_p),
                  *ep_old_l = local_values(sources.eps_p_old),

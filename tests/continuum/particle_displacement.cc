@@ -8,6 +8,16 @@
 // (eps_g u_g + eps_m u_m) . n, integrated over the outlet, must be
 // U W + r W H within 1 %, against U W without the particles. With the
 // opposite sign the excess would be -r W H (a 40 % difference).
+//
+// Then the steps change length as the application's do, and one is
+// retried: the particles keep filling at r, and each step gets the
+// deposit of the sub-cycle before it (the mean eps_p over that sub-cycle,
+// with the time between the centres of the last two sub-cycles), as the
+// coupling gives it. The particle volume the steps make room for,
+// sum of int S dt, must equal the volume the deposits brought,
+// int eps_p(end) - int eps_p(start), to 1e-10 once a step at least as long
+// as the particles' interval has taken up what was left (a source spread
+// over the interval alone lost the share a retried, shorter step skipped).
 
 #include <deal.II/fe/fe_values.h>
 
@@ -100,5 +110,40 @@ main(int argc, char **argv)
   test::out() << "eps_p after the ramp: " << std::setprecision(3) << eps_p(0) << std::endl;
   test::check_relative("outlet flux while particles fill the bed [m^2/s] vs U W + r W H",
                        outlet_flux(bed), U * W + r * W * H, 0.01);
+
+  // The application's order: step n uses the deposit of sub-cycle n-1,
+  // and a retried step is a shorter one with the same deposit.
+  const std::vector<double> steps = {1e-3, 4e-4, 1e-3, 4e-4, 5e-4 /* retried */,
+                                     1e-3, 4e-4, 1e-3, 2e-3};
+  // eps_p is uniform: its integral is W H times any nodal value.
+  const auto volume = [&](const dealii::TrilinosWrappers::MPI::Vector &eps) {
+    return W * H * eps(0);
+  };
+  double t = 0., previous_span = 1e-3, last_span = 1e-3, displaced = 0.;
+  const double start = volume(bed.solver->particle_sources().eps_p_old);
+  double       deposited = start;
+  for (unsigned int n = 0; n < steps.size(); ++n)
+    {
+      const bool retried = (n == 4);
+      if (!retried)
+        {
+          // The deposit of the sub-cycle that ended at t: its mean eps_p.
+          dealii::TrilinosWrappers::MPI::Vector next(eps_p.locally_owned_elements(),
+                                                     MPI_COMM_WORLD);
+          next = 0.;
+          next.add(r * (t - 0.5 * last_span) + 0.02);
+          eps_p                                        = next;
+          bed.solver->particle_sources().eps_p_interval = 0.5 * (previous_span + last_span);
+          deposited                                    = volume(eps_p);
+        }
+      const auto report = bed.solver->advance(steps[n]);
+      AssertThrow(report.accepted, dealii::ExcMessage(report.failure));
+      displaced += report.displaced_volume;
+      t += steps[n];
+      previous_span = last_span;
+      last_span     = steps[n];
+    }
+  test::check_relative("particle volume made room for [m^2] vs brought by the deposits",
+                       displaced, deposited - start, 1e-10, 6);
   return test::exit_code();
 }

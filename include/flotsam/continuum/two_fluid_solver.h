@@ -62,6 +62,9 @@ namespace flotsam::continuum
     unsigned int nonlinear_iterations = 0;
     unsigned int linear_iterations = 0;
     double       clipped_mass_fraction = 0.; // see clip_and_rescale
+    // The particle volume the step made room for, int S dt of the
+    // constraint's displacement source [m^3, per unit depth in 2D].
+    double       displaced_volume = 0.;
     std::string  failure; // why the step was rejected, empty if accepted
   };
 
@@ -339,8 +342,16 @@ namespace flotsam::continuum
     update_kinetic_pressure();
     void
     restore_old_state();
+    // displaced_share: of the particle volume not yet made room for, the
+    // share the step displaced (1: all of it).
     void
-    accept_new_state();
+    accept_new_state(double displaced_share = 1.);
+    // The time over which the displacement source of a step of dt spreads
+    // the change of eps_p: the particles' own interval, at least dt [s].
+    double
+    displacement_time(double dt) const;
+    double
+    displaced_volume(double dt) const;
 
     const dealii::parallel::distributed::Triangulation<dim, dim> &tria;
     const dealii::Mapping<dim>                                   &mapping;
