@@ -29,6 +29,7 @@ namespace flotsam::continuum
   MomentumBudget
   TwoFluidSolver<dim>::evaluate_momentum_budget(const double dt) const
   {
+    TimerOutput::Scope t(timer, "continuum: momentum budget");
     MomentumBudget     b;
     constexpr unsigned int n_nodes = 1u << dim;
     const unsigned int     y       = dim - 1;
