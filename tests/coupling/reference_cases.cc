@@ -5,7 +5,9 @@
 // last row the continuum and fluid-force columns are finite (the coupling
 // acted), the pressure drop is positive and eps_m stays in [0, 0.61]; the
 // particle output (VTU and HDF5) carries the three fluid forces per particle,
-// and the gas drag and pressure force on the particles are not zero.
+// and the gas drag and pressure force on the particles are not zero; the
+// momentum budget (budget.csv) of the gas, the medium, the particles and the
+// bed closes within 0.5 % of the bed weight in every row.
 
 #include <deal.II/base/hdf5.h>
 #include <deal.II/base/mpi.h>
@@ -53,7 +55,8 @@ main(int argc, char **argv)
       const std::string case_name = "case " + std::to_string(n);
       bool              files     = true;
       for (const char *file : {"timeseries.csv", "layers.csv", "solution.pvd", "solution.xdmf",
-                               "particles.pvd", "particles.h5", "continuum_steps.csv"})
+                               "particles.pvd", "particles.h5", "continuum_steps.csv",
+                               "budget.csv"})
         files = files && std::filesystem::exists(directory + "/" + file);
       test::check_below(case_name + ": output files missing", files ? 0. : 1., 0.);
 
@@ -82,6 +85,19 @@ main(int argc, char **argv)
       test::check_above(case_name + ": pressure drop [Pa]", value("pressure_drop"), 0.);
       test::check_within(case_name + ": eps_m_max", value("eps_m_max"), 0.6, 0.01);
 
+      double worst_imbalance = 0.;
+      unsigned int budget_rows = 0;
+      for (const auto &row : test::read_rows(directory + "/budget.csv"))
+        if (std::isfinite(row.at("bed_weight")))
+          {
+            ++budget_rows;
+            for (const char *balance : {"gas_imbalance", "medium_imbalance",
+                                        "particle_imbalance", "bed_imbalance"})
+              worst_imbalance = std::max(worst_imbalance, std::abs(row.at(balance)));
+          }
+      test::check_above(case_name + ": budget.csv rows", budget_rows, 3, 1);
+      test::check_below(case_name + ": largest |imbalance| / bed weight in budget.csv",
+                        worst_imbalance, 0.005);
       std::ifstream      vtu(directory + "/particles_00001.0.vtu");
       const std::string  vtu_text((std::istreambuf_iterator<char>(vtu)),
                                  std::istreambuf_iterator<char>());
