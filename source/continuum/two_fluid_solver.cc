@@ -517,12 +517,14 @@ namespace flotsam::continuum
           }
         catch (const SolverControl::NoConvergence &e)
           {
+            report.failure_kind = "a linear solver did not converge";
             report.failure = "a linear solver did not converge (" +
                              std::to_string(e.last_step) + " iterations)";
             break;
           }
         catch (const std::exception &e)
           {
+            report.failure_kind = "a linear solver failed";
             report.failure = std::string("a linear solver failed: ") + e.what();
             break;
           }
@@ -557,12 +559,13 @@ namespace flotsam::continuum
         theta_max = Utilities::MPI::max(theta_max, comm);
         if (!finite)
           {
-            report.failure = "the solution is not finite";
+            report.failure_kind = report.failure = "the solution is not finite";
             break;
           }
         if (eps_min < -1e3 * prm.linear_tolerance ||
             eps_max > prm.medium.packing_fraction + prm.packing_tolerance)
           {
+            report.failure_kind = "eps_m left [0, packed + tolerance]";
             report.failure = "eps_m left [0, packed + tolerance]: " +
                              std::to_string(eps_min) + " .. " +
                              std::to_string(eps_max);
@@ -584,14 +587,17 @@ namespace flotsam::continuum
             return report;
           }
         if (k == prm.max_nonlinear_iterations)
-          report.failure = "no convergence in " + std::to_string(k) +
-                           " outer iterations (max change of eps_m " +
-                           std::to_string(d_eps) + ", of velocity " +
-                           std::to_string(d_u) + " m/s" +
-                           (granular_temperature_pde ?
-                              ", of Theta " + std::to_string(d_theta) + " m^2/s^2" :
-                              std::string()) +
-                           ")";
+          {
+            report.failure_kind = "the outer iterations did not converge";
+            report.failure = "no convergence in " + std::to_string(k) +
+                             " outer iterations (max change of eps_m " +
+                             std::to_string(d_eps) + ", of velocity " +
+                             std::to_string(d_u) + " m/s" +
+                             (granular_temperature_pde ?
+                                ", of Theta " + std::to_string(d_theta) + " m^2/s^2" :
+                                std::string()) +
+                             ")";
+          }
       }
     restore_old_state();
     return report;

@@ -1,7 +1,10 @@
 // The steps of one outer iteration of the two-fluid time step
 // (doc/theory/numerics.md steps 3-5; doc/theory/two_fluid.md).
 
+#include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/dofs/dof_tools.h>
 
 #include <deal.II/fe/fe_values.h>
 
@@ -1022,6 +1025,49 @@ namespace flotsam::continuum
     constraints_s.distribute(solution);
     eps_m = solution;
     return its;
+  }
+
+  template <int dim>
+  double
+  TwoFluidSolver<dim>::transport_through_velocity_field(
+    const Function<dim> &initial_fraction,
+    const Function<dim> &medium_velocity,
+    const double         dt,
+    const unsigned int   n_steps)
+  {
+    std::map<types::global_dof_index, Point<dim>> points;
+    DoFTools::map_dofs_to_support_points(mapping, dof_scalar, points);
+    Vector owned_eps(owned_s, comm), owned_u(owned_v, comm), owned_diagonal(owned_s, comm);
+    dealii::Vector<double> velocity(dim);
+    for (const auto i : owned_s)
+      {
+        owned_eps(i) = initial_fraction.value(points.at(i));
+        medium_velocity.vector_value(points.at(i), velocity);
+        const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+        for (unsigned int a = 0; a < dim; ++a)
+          owned_u(vd[dim + a]) = velocity(a);
+        // Only divides the compaction stiffness, which is zero here.
+        owned_diagonal(i) = 1.;
+      }
+    owned_eps.compress(VectorOperation::insert);
+    owned_u.compress(VectorOperation::insert);
+    owned_diagonal.compress(VectorOperation::insert);
+    constraints_s.distribute(owned_eps);
+    eps_m = owned_eps;
+    u     = owned_u;
+    // (for the lumped volumes)
+    update_nodal_closures();
+    assemble_momentum_matrix(dt);
+    medium_diagonal = owned_diagonal;
+    double clipped  = 0.;
+    for (unsigned int n = 0; n < n_steps; ++n)
+      {
+        eps_m_old             = eps_m;
+        clipped_mass_fraction = 0.;
+        transport_medium_fraction(dt);
+        clipped = std::max(clipped, clipped_mass_fraction);
+      }
+    return clipped;
   }
 
   // The Newton compaction increment can undershoot zero next to the bed

@@ -36,6 +36,12 @@ namespace flotsam
     prm.declare_entry("echo diagnostics", "false", Bool(),
                       "Also print the particle columns of each "
                       "timeseries.csv row on screen [-].");
+    prm.declare_entry("report rejected steps", "false", Bool(),
+                      "Print a line for every rejected continuum step, with "
+                      "its reason and the shorter step it is retried with. "
+                      "Otherwise rejections are counted in the progress "
+                      "lines and the final summary, which names the most "
+                      "common reason [-].");
     prm.declare_entry("gravity", "9.81", Double(0.),
                       "Magnitude of gravity, acting in -y (2D) or -z (3D) "
                       "[m/s^2].");
@@ -90,6 +96,7 @@ namespace flotsam
     diagnostics_interval   = prm.get_double("diagnostics interval");
     progress_interval_wall = prm.get_double("progress interval");
     timer_summary          = prm.get_bool("timer summary");
+    report_rejected_steps  = prm.get_bool("report rejected steps");
     echo_timeseries        = prm.get_bool("echo diagnostics");
     gravity_magnitude      = prm.get_double("gravity");
     checkpoint_interval      = prm.get_double("checkpoint interval");

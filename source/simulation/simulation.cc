@@ -7,6 +7,7 @@
 
 #include <boost/archive/text_iarchive.hpp>
 #include <boost/archive/text_oarchive.hpp>
+#include <boost/serialization/map.hpp>
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/utility.hpp>
 #include <boost/serialization/vector.hpp>
@@ -322,14 +323,16 @@ namespace flotsam
             return dt;
           }
         ++rejected;
+        ++rejections_by_kind[report.failure_kind];
         dt *= 0.5;
         if (dt < prm.control.minimum_time_step)
           throw RunError("the continuum step failed at t = " +
                          std::to_string(time) + " s even with dt = " +
                          std::to_string(2 * dt) + " s: " + report.failure);
-        pcout << "flotsam: step rejected at t = " << time << " s ("
-              << report.failure << "); retrying with dt = " << dt << " s"
-              << std::endl;
+        if (prm.control.report_rejected_steps)
+          pcout << "flotsam: step rejected at t = " << time << " s ("
+                << report.failure << "); retrying with dt = " << dt << " s"
+                << std::endl;
       }
   }
 
@@ -550,7 +553,7 @@ namespace flotsam
   Simulation<dim>::serialize_run_state(Archive &archive)
   {
     archive &time &last_dt &proposed_dt &step_number &n_diagnostics &n_snapshots
-      &n_rejected_steps &last_nonlinear_iterations &last_linear_iterations
+      &n_rejected_steps &rejections_by_kind &last_nonlinear_iterations &last_linear_iterations
         &n_checkpoints &timeseries_bytes &step_log_bytes &budget_bytes;
     archive &*dem &*snapshots &*layers &budget;
     if (continuum)
@@ -660,6 +663,19 @@ namespace flotsam
              << heights[order.front()] - heights[order.back()] << " m); "
              << inversions << " of " << order.size() - 1
              << " neighbouring pairs of classes are out of density order";
+      }
+    if (continuum)
+      {
+        line << "\nflotsam: " << step_number << " continuum steps, "
+             << n_rejected_steps << " rejected attempts";
+        if (n_rejected_steps > 0)
+          {
+            const auto most_common = std::max_element(
+              rejections_by_kind.begin(), rejections_by_kind.end(),
+              [](const auto &a, const auto &b) { return a.second < b.second; });
+            line << " (" << most_common->second << " of them: "
+                 << most_common->first << ")";
+          }
       }
     pcout << line.str() << '\n'
           << "flotsam: results in " << prm.control.output_directory

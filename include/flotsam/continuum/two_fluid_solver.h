@@ -2,6 +2,7 @@
 #define flotsam_continuum_two_fluid_solver_h
 
 #include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/timer.h>
@@ -66,6 +67,8 @@ namespace flotsam::continuum
     // constraint's displacement source [m^3, per unit depth in 2D].
     double       displaced_volume = 0.;
     std::string  failure; // why the step was rejected, empty if accepted
+    // The kind of failure without its figures, for counting rejections.
+    std::string  failure_kind;
   };
 
   // The timeseries.csv columns of the continuum (doc/cases.md).
@@ -150,6 +153,18 @@ namespace flotsam::continuum
     void
     set_manufactured_solution(
       std::shared_ptr<const ManufacturedSolution<dim>> solution);
+
+    // Verification only, after setup(): replaces the state by eps_m =
+    // initial_fraction and the medium velocity (dim components, [m/s]),
+    // then moves eps_m by n_steps transport steps of dt alone, no
+    // momentum or pressure in between. Below the packed fraction the
+    // compaction term is idle, so this is pure transport. Returns the
+    // largest mass fraction a step had to clip (clip_and_rescale).
+    double
+    transport_through_velocity_field(const dealii::Function<dim> &initial_fraction,
+                                     const dealii::Function<dim> &medium_velocity,
+                                     double                       dt,
+                                     unsigned int                 n_steps);
 
     // Largest step allowed by the CFL number of both phases [s].
     double

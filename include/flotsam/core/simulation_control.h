@@ -21,6 +21,7 @@ namespace flotsam
     double       progress_interval_wall;
     bool         timer_summary;
     bool         echo_timeseries;
+    bool         report_rejected_steps;
     double       gravity_magnitude;
     double       checkpoint_interval;
     double       checkpoint_interval_wall;

@@ -18,6 +18,7 @@
 #include <flotsam/io/snapshot_writer.h>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 
 namespace flotsam
@@ -93,6 +94,8 @@ namespace flotsam
     unsigned int last_nonlinear_iterations = 0, last_linear_iterations = 0,
                  n_rejected_steps = 0;
     unsigned int step_number = 0, n_diagnostics = 0, n_snapshots = 0;
+    // Rejected attempts by the kind of failure (StepReport::failure_kind).
+    std::map<std::string, unsigned int> rejections_by_kind;
     double       wall_start = 0., wall_last_progress = 0., time_at_start = 0.;
     double       wall_last_checkpoint = 0.;
     unsigned int n_checkpoints = 0; // at multiples of the checkpoint interval
