@@ -129,6 +129,12 @@ namespace flotsam::continuum
                       "and the pressure drop carries the bed weight; false "
                       "only to measure what the correction does "
                       "(doc/theory/momentum_budget.md) [-].");
+    prm.declare_entry("granular temperature once per step", "true", Patterns::Bool(),
+                      "With the granular energy PDE: solve it once per step, "
+                      "with the converged velocities and eps_m, instead of "
+                      "in every outer iteration; inside the iterations the "
+                      "kinetic pressure follows eps_m with Theta of t^n "
+                      "(doc/theory/two_fluid.md) [-].");
     prm.leave_subsection();
   }
 
@@ -180,6 +186,7 @@ namespace flotsam::continuum
     packing_tolerance         = prm.get_double("packing tolerance");
     dilute_limit              = prm.get_double("dilute limit");
     medium_continuity_defect  = prm.get_bool("medium continuity correction");
+    theta_once_per_step       = prm.get_bool("granular temperature once per step");
     prm.leave_subsection();
 
     if (initial_volume_fraction > medium.packing_fraction + 1e-12)

@@ -493,6 +493,7 @@ namespace flotsam::continuum
     clipped_mass_fraction = 0.;
     const bool granular_temperature_pde =
       prm.granular_temperature_model == GranularTemperatureModel::pde;
+    const bool theta_in_iterations = granular_temperature_pde && !prm.theta_once_per_step;
     for (unsigned int k = 1; k <= prm.max_nonlinear_iterations; ++k)
       {
         report.nonlinear_iterations = k;
@@ -512,8 +513,10 @@ namespace flotsam::continuum
             report.linear_iterations += solve_pressure_correction(dt);
             correct_velocities();
             report.linear_iterations += transport_medium_fraction(dt);
-            if (granular_temperature_pde)
+            if (theta_in_iterations)
               report.linear_iterations += solve_granular_temperature(dt);
+            else if (granular_temperature_pde)
+              update_kinetic_pressure();
           }
         catch (const SolverControl::NoConvergence &e)
           {
@@ -576,12 +579,35 @@ namespace flotsam::continuum
         if (d_eps < prm.volume_fraction_tolerance &&
             d_u < prm.velocity_tolerance *
                     std::max(u_max, prm.inlet_superficial_velocity) &&
-            (!granular_temperature_pde ||
-             d_theta <= prm.velocity_tolerance * theta_max))
+            (!theta_in_iterations || d_theta <= prm.velocity_tolerance * theta_max))
           {
+            // Theta once per step: after the budget, which sees the solid
+            // pressure the momentum equations used.
+            const MomentumBudget budget = evaluate_momentum_budget(dt);
+            if (granular_temperature_pde && !theta_in_iterations)
+              {
+                try
+                  {
+                    report.linear_iterations += solve_granular_temperature(dt);
+                  }
+                catch (const std::exception &e)
+                  {
+                    report.failure_kind = "the granular temperature solve failed";
+                    report.failure      = report.failure_kind + ": " + e.what();
+                    break;
+                  }
+                bool theta_finite = true;
+                for (const auto i : owned_s)
+                  theta_finite = theta_finite && std::isfinite(theta(i));
+                if (Utilities::MPI::min(theta_finite ? 1 : 0, comm) == 0)
+                  {
+                    report.failure_kind = report.failure = "Theta is not finite";
+                    break;
+                  }
+              }
             report.accepted              = true;
             report.clipped_mass_fraction = clipped_mass_fraction;
-            last_budget                  = evaluate_momentum_budget(dt);
+            last_budget                  = budget;
             report.displaced_volume      = displaced_volume(dt);
             accept_new_state(dt / displacement_time(dt));
             return report;
@@ -593,7 +619,7 @@ namespace flotsam::continuum
                              " outer iterations (max change of eps_m " +
                              std::to_string(d_eps) + ", of velocity " +
                              std::to_string(d_u) + " m/s" +
-                             (granular_temperature_pde ?
+                             (theta_in_iterations ?
                                 ", of Theta " + std::to_string(d_theta) + " m^2/s^2" :
                                 std::string()) +
                              ")";

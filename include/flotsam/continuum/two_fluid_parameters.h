@@ -57,6 +57,7 @@ namespace flotsam::continuum
     double       packing_tolerance;
     double       dilute_limit;
     bool         medium_continuity_defect;
+    bool         theta_once_per_step;
 
     // Void fraction of the packed bed, eps_g* = 1 - eps_m,max.
     double
