@@ -115,9 +115,9 @@ namespace flotsam::continuum
           b.momentum_change[1] -= inertia_medium(i) * V * (um - um0);
           b.interphase_drag[0] += beta_gm(i) * V * (um - ug);
           b.interphase_drag[1] += beta_gm(i) * V * (ug - um);
-          b.particle_drag[0] += V * (sources.drag_force(vd[y]) +
+          b.particle_drag[0] += V * (particle_drag_force(vd[y]) +
                                      sources.drag_coefficient_gas(i) * (ug0 - ug));
-          b.particle_drag[1] += V * (sources.drag_force(vd[dim + y]) +
+          b.particle_drag[1] += V * (particle_drag_force(vd[dim + y]) +
                                      sources.drag_coefficient_medium(i) * (um0 - um));
         }
 

@@ -189,7 +189,7 @@ namespace flotsam::continuum
                       &sources.eps_p_old, &sources.drag_coefficient_gas,
                       &sources.drag_coefficient_medium})
       v->reinit(owned_s, relevant_s, comm);
-    for (Vector *v : {&u, &u_old, &sources.drag_force})
+    for (Vector *v : {&u, &u_old, &sources.drag_impulse, &particle_drag_force})
       v->reinit(owned_v, relevant_v, comm);
 
     // The velocity BCs fix the same dofs every step (only the inlet value
@@ -423,14 +423,57 @@ namespace flotsam::continuum
     for (const auto i : owned_s)
       if (!constraints_s.is_constrained(i))
         change += lumped_volume(i) * (sources.eps_p(i) - sources.eps_p_old(i));
-    return Utilities::MPI::sum(change, comm) * dt / displacement_time(dt);
+    return Utilities::MPI::sum(change, comm) * dt / source_interval(dt);
   }
 
   template <int dim>
   double
-  TwoFluidSolver<dim>::displacement_time(const double dt) const
+  TwoFluidSolver<dim>::source_interval(const double dt) const
   {
-    return std::max(sources.eps_p_interval > 0. ? sources.eps_p_interval : dt, dt);
+    return std::max(sources.interval > 0. ? sources.interval : dt, dt);
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::deliver_particle_drag(const double dt)
+  {
+    // What the step received, f + A (u^n - u^{n+1}) per unit volume, as the
+    // momentum budget counts it: at the unconstrained nodes, with the
+    // hanging ones interpolated.
+    Vector impulse(owned_v, comm);
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+          for (unsigned int a = 0; a < 2 * dim; ++a)
+            {
+              const double A = a < dim ? sources.drag_coefficient_gas(i) :
+                                         sources.drag_coefficient_medium(i);
+              impulse(vd[a]) =
+                sources.drag_impulse(vd[a]) -
+                dt * (particle_drag_force(vd[a]) + A * (u_old(vd[a]) - u(vd[a])));
+            }
+        }
+    impulse.compress(VectorOperation::insert);
+    constraints_vh.distribute(impulse);
+    sources.drag_impulse = impulse;
+  }
+
+  template <int dim>
+  std::array<double, 2>
+  TwoFluidSolver<dim>::vertical_drag_in_transit() const
+  {
+    std::array<double, 2> sum{{0., 0.}};
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+          sum[0] += lumped_volume(i) * sources.drag_impulse(vd[dim - 1]);
+          sum[1] += lumped_volume(i) * sources.drag_impulse(vd[2 * dim - 1]);
+        }
+    Utilities::MPI::sum(ArrayView<const double>(sum.data(), 2), comm,
+                        ArrayView<double>(sum.data(), 2));
+    return sum;
   }
 
   template <int dim>
@@ -489,6 +532,12 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::advance(const double dt)
   {
     StepReport report;
+    {
+      Vector force(owned_v, comm);
+      force = sources.drag_impulse;
+      force *= 1. / source_interval(dt);
+      particle_drag_force = force;
+    }
     Vector     previous_eps(eps_m), previous_u(u), previous_theta(theta);
     clipped_mass_fraction = 0.;
     const bool granular_temperature_pde =
@@ -609,7 +658,8 @@ namespace flotsam::continuum
             report.clipped_mass_fraction = clipped_mass_fraction;
             last_budget                  = budget;
             report.displaced_volume      = displaced_volume(dt);
-            accept_new_state(dt / displacement_time(dt));
+            deliver_particle_drag(dt);
+            accept_new_state(dt / source_interval(dt));
             return report;
           }
         if (k == prm.max_nonlinear_iterations)
@@ -877,7 +927,7 @@ namespace flotsam::continuum
       &eps_m, &p, &theta, &p_kinetic, &sources.eps_p, &sources.eps_p_old,
       &sources.drag_coefficient_gas, &sources.drag_coefficient_medium});
     transfer_v->prepare_for_serialization(
-      std::vector<const Vector *>{&u, &sources.drag_force});
+      std::vector<const Vector *>{&u, &sources.drag_impulse});
   }
 
   template <int dim>
@@ -916,7 +966,7 @@ namespace flotsam::continuum
     sources.eps_p_old               = s[5];
     sources.drag_coefficient_gas    = s[6];
     sources.drag_coefficient_medium = s[7];
-    sources.drag_force              = v[1];
+    sources.drag_impulse            = v[1];
   }
 
   template class TwoFluidSolver<2>;

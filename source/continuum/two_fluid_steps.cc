@@ -120,7 +120,7 @@ namespace flotsam::continuum
     const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
                  *th_l = local_values(theta), *u_l = local_values(u),
                  *u_old_l = local_values(u_old),
-                 *f_l = local_values(sources.drag_force),
+                 *f_l = local_values(particle_drag_force),
                  *kg_l = local_values(sources.drag_coefficient_gas),
                  *km_l = local_values(sources.drag_coefficient_medium);
     // Local velocity dof of (component, vertex), and the reverse.
@@ -714,7 +714,7 @@ namespace flotsam::continuum
     // removes the checkerboard modes of equal-order pressure (a projection
     // stabilisation in the spirit of Rhie & Chow 1983 and Codina 2000).
     const Vector  nodal_grad_p = nodal_gradient(p);
-    const double  eps_p_interval = displacement_time(dt);
+    const double  eps_p_interval = source_interval(dt);
     const double *p_l = local_values(p), *e_l = local_values(eps_m),
                  *ep_l = local_values(sources.eps_p),
                  *ep_old_l = local_values(sources.eps_p_old),

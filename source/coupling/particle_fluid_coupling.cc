@@ -12,6 +12,7 @@
 #include <deal.II/grid/grid_tools_cache.h>
 
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/vector.h>
 
 #include <deal.II/dofs/dof_tools.h>
 
@@ -199,7 +200,6 @@ namespace flotsam::coupling
       &cell->get_triangulation(), cell->level(), cell->index(), &dof_v);
     const auto &eps_m = continuum.medium_fraction();
     const auto &eps_p = continuum.particle_sources().eps_p;
-    const auto &p     = continuum.pressure();
     const auto &u     = continuum.velocities();
     cache.cell  = cell;
     cache.lower = cell->vertex(0);
@@ -220,7 +220,6 @@ namespace flotsam::coupling
         const auto g = cell->vertex_dof_index(v, 0);
         cache.eps_m[v] = eps_m(g);
         cache.eps_p[v] = eps_p(g);
-        cache.p[v]     = p(g);
         for (unsigned int d = 0; d < dim; ++d)
           {
             cache.u_g[v][d] = u(vcell->vertex_dof_index(v, d));
@@ -277,29 +276,19 @@ namespace flotsam::coupling
         h[d]  = c.upper[d] - c.lower[d];
         xi[d] = std::clamp((x[d] - c.lower[d]) / h[d], 0., 1.);
       }
-    Fields f{0., 0., 0., {}, {}, {}};
+    Fields f{0., 0., 0., {}, {}};
     for (unsigned int v = 0; v < n_vertices; ++v)
       {
-        double         phi = 1.;
-        Tensor<1, dim> grad;
+        double phi = 1.;
         for (unsigned int d = 0; d < dim; ++d)
           {
             const bool upper = (v >> d) & 1;
             phi *= upper ? xi[d] : 1. - xi[d];
           }
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            double g = ((v >> d) & 1 ? 1. : -1.) / h[d];
-            for (unsigned int e = 0; e < dim; ++e)
-              if (e != d)
-                g *= (v >> e) & 1 ? xi[e] : 1. - xi[e];
-            grad[d] = g;
-          }
         f.eps_m += phi * c.eps_m[v];
         f.eps_p += phi * c.eps_p[v];
         f.u_g += phi * c.u_g[v];
         f.u_m += phi * c.u_m[v];
-        f.grad_p += c.p[v] * grad;
       }
     f.eps_m = std::clamp(f.eps_m, 0., 1.);
     f.eps_p = std::max(f.eps_p, 0.);
@@ -311,9 +300,8 @@ namespace flotsam::coupling
 
   template <int dim>
   void
-  ParticleFluidCoupling<dim>::begin_sub_cycle()
+  ParticleFluidCoupling<dim>::begin_sub_cycle(const dem::DEMSolver<dim> &dem)
   {
-    n_evaluations = 0;
     for (auto &r : records)
       {
         r.second.sums = Accumulator();
@@ -321,6 +309,51 @@ namespace flotsam::coupling
         if (r.second.cache.valid)
           load_cell(r.second.cache.cell, r.second.cache);
       }
+    // The kernel reaches nodes of other ranks: every rank holds the whole
+    // nodal gradient, and the forces of all particles, since a particle
+    // may change rank within the sub-cycle.
+    const dealii::Vector<double> grad_p(continuum.nodal_pressure_gradient());
+    pressure_force.clear();
+    std::vector<double> mine;
+    for (unsigned int i = 0; i < dem.n_local(); ++i)
+      {
+        const Tensor<1, dim> F = adjoint_pressure_force(dem.positions()[i], grad_p);
+        pressure_force[dem.ids()[i]] = F;
+        mine.push_back(dem.ids()[i]);
+        for (unsigned int d = 0; d < dim; ++d)
+          mine.push_back(F[d]);
+      }
+    const MPI_Comm comm = continuum.scalar_dof_handler().get_triangulation().get_communicator();
+    if (Utilities::MPI::n_mpi_processes(comm) > 1)
+      for (const auto &part : Utilities::MPI::all_gather(comm, mine))
+        for (std::size_t k = 0; k + dim + 1 <= part.size(); k += dim + 1)
+          {
+            Tensor<1, dim> F;
+            for (unsigned int d = 0; d < dim; ++d)
+              F[d] = part[k + 1 + d];
+            pressure_force[static_cast<unsigned long long>(part[k])] = F;
+          }
+  }
+
+  template <int dim>
+  Tensor<1, dim>
+  ParticleFluidCoupling<dim>::adjoint_pressure_force(const Point<dim>             &x,
+                                                     const dealii::Vector<double> &grad_p) const
+  {
+    // The continua's pressure force gives up -int eps_p grad p, and with
+    // eps_p = sum_i K_i V_i / t that is sum_i V_i sum_j K_i(x_j) m_j g_j per
+    // unit depth (g_j the lumped nodal gradient): particle i's share.
+    std::vector<unsigned int> near;
+    std::vector<double>       weights;
+    kernel_weights(x, near, weights);
+    Tensor<1, dim> F;
+    for (unsigned int k = 0; k < near.size(); ++k)
+      {
+        const Node &n = nodes[near[k]];
+        for (unsigned int d = 0; d < dim; ++d)
+          F[d] -= particle_volume * weights[k] * n.volume * grad_p(n.velocity_dofs[d]);
+      }
+    return F;
   }
 
   template <int dim>
@@ -330,7 +363,7 @@ namespace flotsam::coupling
   {
     const double d_p = particles.diameter, V = particle_volume;
     const double eps_g_star = fluid.packed_void_fraction();
-    ++n_evaluations;
+    drag_of_local_particle.assign(forces.coefficient.size(), Drag());
     // The state holds the ghost particles after the local ones.
     for (unsigned int i = 0; i < forces.coefficient.size(); ++i)
       {
@@ -348,7 +381,11 @@ namespace flotsam::coupling
           f.eps_g, f.eps_m, f.eps_p, (f.u_m - v).norm(), fluid.medium.diameter,
           fluid.medium.density, d_p, rho_p,
           closures::frictional_pressure(f.eps_g, eps_g_star), prm.medium_particle);
-        const Tensor<1, dim> pressure = -V * f.grad_p;
+        const auto known = pressure_force.find(state.id[i]);
+        AssertThrow(known != pressure_force.end(),
+                    ExcMessage("a particle without a pressure force: it was not "
+                               "present when the sub-cycle began"));
+        const Tensor<1, dim> pressure = known->second;
         forces.explicit_part[i] = pressure;
         forces.coefficient[i]   = V * (D_g + D_m);
         if (D_g + D_m > 0.)
@@ -361,9 +398,26 @@ namespace flotsam::coupling
           s.position[d] += x[d];
         s.coefficient_gas += V * D_g;
         s.coefficient_medium += V * D_m;
-        s.gas_drag += V * D_g * (f.u_g - v);
-        s.medium_drag += V * D_m * (f.u_m - v);
-        s.pressure += pressure;
+        drag_of_local_particle[i] = {&s, V * D_g, V * D_m, f.u_g, f.u_m, pressure};
+      }
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::record_kick(const std::vector<Tensor<1, dim>> &velocity,
+                                          const double                       duration)
+  {
+    // The kick solved m (v_new - v) = duration (F_other + pressure
+    // + sum_k c_k (u_k - v_new)): these are its fluid parts.
+    for (unsigned int i = 0; i < drag_of_local_particle.size(); ++i)
+      {
+        const Drag &d = drag_of_local_particle[i];
+        if (d.sums == nullptr)
+          continue;
+        d.sums->gas_impulse += duration * d.coefficient_gas * (d.u_g - velocity[i]);
+        d.sums->medium_impulse += duration * d.coefficient_medium * (d.u_m - velocity[i]);
+        d.sums->pressure_impulse += duration * d.pressure;
+        d.sums->time += duration;
       }
   }
 
@@ -371,29 +425,32 @@ namespace flotsam::coupling
   void
   ParticleFluidCoupling<dim>::end_sub_cycle(const double span)
   {
-    span_of_cycle_before = span_of_last_cycle;
-    span_of_last_cycle   = span;
+    span_of_last_cycle = span;
     averages.clear();
     forces_of_last_cycle.clear();
     for (auto it = records.begin(); it != records.end();)
       {
         const auto &s = it->second.sums;
-        if (s.n_samples == 0) // the particle left this rank (or the bed)
+        if (s.n_samples == 0 || s.time == 0.) // the particle left this rank
           {
             it = records.erase(it);
             continue;
           }
-        // Means over the samples on this rank, and the share of the cycle.
+        // The coefficients are means over the samples on this rank, with
+        // the rank's share of the cycle; the forces are the impulses over
+        // the time on this rank.
         const double w        = 1. / s.n_samples;
-        const double presence = std::min(1., double(s.n_samples) / n_evaluations);
-        averages.push_back({presence, Point<dim>(w * s.position),
+        const double presence = std::min(1., s.time / span);
+        averages.push_back({Point<dim>(w * s.position),
                             presence * w * s.coefficient_gas,
-                            presence * w * s.coefficient_medium,
-                            presence * w * s.gas_drag, presence * w * s.medium_drag});
-        forces_of_last_cycle[it->first] = {s.density_class, w * s.gas_drag,
-                                           w * s.medium_drag, w * s.pressure, presence};
+                            presence * w * s.coefficient_medium, s.gas_impulse,
+                            s.medium_impulse});
+        forces_of_last_cycle[it->first] = {s.density_class, s.gas_impulse / s.time,
+                                           s.medium_impulse / s.time,
+                                           s.pressure_impulse / s.time, presence};
         ++it;
       }
+    drag_of_local_particle.clear();
   }
 
   template <int dim>
@@ -442,20 +499,34 @@ namespace flotsam::coupling
   template <int dim>
   void
   ParticleFluidCoupling<dim>::deposit(
+    const dem::DEMSolver<dim>                                &dem,
     typename continuum::TwoFluidSolver<dim>::ParticleSources &sources) const
   {
     const auto &dof_s = continuum.scalar_dof_handler();
     const auto &dof_v = continuum.velocity_dof_handler();
     const MPI_Comm comm = dof_s.get_triangulation().get_communicator();
-    // Owned vectors: Epetra collects the entries of other ranks' nodes.
+    // Owned vectors: Epetra collects the entries of other ranks' nodes. The
+    // impulse adds to what the continua have not yet received.
     TrilinosWrappers::MPI::Vector eps_p(dof_s.locally_owned_dofs(), comm),
       coefficient_gas(dof_s.locally_owned_dofs(), comm),
       coefficient_medium(dof_s.locally_owned_dofs(), comm),
-      force(dof_v.locally_owned_dofs(), comm);
+      impulse(dof_v.locally_owned_dofs(), comm);
+    impulse = sources.drag_impulse;
     std::vector<unsigned int>            near;
     std::vector<double>                  weights;
-    std::vector<types::global_dof_index> s_index, v_index;
-    std::vector<double>                  s_eps, s_cg, s_cm, v_force;
+    std::vector<types::global_dof_index> s_index, v_index, c_index;
+    std::vector<double>                  s_eps, s_cg, s_cm, v_impulse;
+    // The volume where the particles are now, where the next sub-cycle's
+    // pressure force (its adjoint) will take it from.
+    for (unsigned int i = 0; i < dem.n_local(); ++i)
+      {
+        kernel_weights(dem.positions()[i], near, weights);
+        for (unsigned int k = 0; k < near.size(); ++k)
+          {
+            s_index.push_back(nodes[near[k]].scalar_dof);
+            s_eps.push_back(weights[k] / depth * particle_volume);
+          }
+      }
     for (const auto &a : averages)
       {
         kernel_weights(a.position, near, weights);
@@ -463,37 +534,36 @@ namespace flotsam::coupling
           {
             const Node  &n = nodes[near[k]];
             const double K = weights[k] / depth;
-            s_index.push_back(n.scalar_dof);
-            s_eps.push_back(K * a.presence * particle_volume);
+            c_index.push_back(n.scalar_dof);
             s_cg.push_back(K * a.coefficient_gas);
             s_cm.push_back(K * a.coefficient_medium);
             for (unsigned int d = 0; d < dim; ++d)
               {
                 // The particles' reaction on the gas and the medium.
                 v_index.push_back(n.velocity_dofs[d]);
-                v_force.push_back(-K * a.gas_drag[d]);
+                v_impulse.push_back(-K * a.gas_impulse[d]);
                 v_index.push_back(n.velocity_dofs[dim + d]);
-                v_force.push_back(-K * a.medium_drag[d]);
+                v_impulse.push_back(-K * a.medium_impulse[d]);
               }
           }
       }
     eps_p.add(s_index, s_eps);
-    coefficient_gas.add(s_index, s_cg);
-    coefficient_medium.add(s_index, s_cm);
-    force.add(v_index, v_force);
+    coefficient_gas.add(c_index, s_cg);
+    coefficient_medium.add(c_index, s_cm);
+    impulse.add(v_index, v_impulse);
 
     for (auto *target : {&eps_p, &coefficient_gas, &coefficient_medium})
       {
         target->compress(VectorOperation::add);
         hanging_s->distribute(*target);
       }
-    force.compress(VectorOperation::add);
-    hanging_v->distribute(force);
+    impulse.compress(VectorOperation::add);
+    hanging_v->distribute(impulse);
     sources.eps_p                   = eps_p;
     sources.drag_coefficient_gas    = coefficient_gas;
     sources.drag_coefficient_medium = coefficient_medium;
-    sources.drag_force              = force;
-    sources.eps_p_interval          = 0.5 * (span_of_cycle_before + span_of_last_cycle);
+    sources.drag_impulse            = impulse;
+    sources.interval                = span_of_last_cycle;
   }
 
   template <int dim>
@@ -503,21 +573,21 @@ namespace flotsam::coupling
     typename continuum::TwoFluidSolver<dim>::ParticleSources &sources)
   {
     averages.clear();
-    for (unsigned int i = 0; i < dem.n_local(); ++i)
-      averages.push_back(
-        {1., dem.positions()[i], 0., 0., Tensor<1, dim>(), Tensor<1, dim>()});
-    span_of_last_cycle = span_of_cycle_before = 0.;
-    deposit(sources);
+    span_of_last_cycle = 0.;
+    sources.drag_impulse = 0.;
+    deposit(dem, sources);
     sources.eps_p_old = sources.eps_p;
   }
 
   template <int dim>
   void
   ParticleFluidCoupling<dim>::redeposit_after_mesh_change(
+    const dem::DEMSolver<dim>                                &dem,
     typename continuum::TwoFluidSolver<dim>::ParticleSources &sources)
   {
     reinit();
-    deposit(sources);
+    sources.drag_impulse = 0.;
+    deposit(dem, sources);
     sources.eps_p_old = sources.eps_p;
   }
 
@@ -527,7 +597,9 @@ namespace flotsam::coupling
   {
     Tensor<1, dim> sum;
     for (const auto &a : averages)
-      sum += a.gas_drag + a.medium_drag;
+      sum += a.gas_impulse + a.medium_impulse;
+    if (span_of_last_cycle > 0.)
+      sum /= span_of_last_cycle;
     const MPI_Comm comm =
       continuum.scalar_dof_handler().get_triangulation().get_communicator();
     for (unsigned int d = 0; d < dim; ++d)

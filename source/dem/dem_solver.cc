@@ -839,6 +839,8 @@ namespace flotsam::dem
           v[i] += (0.5 * h * inv_m) * force[i];
         omega[i] += (0.5 * h / class_inertia[cls[i]]) * torque[i];
       }
+    if (fluid_model != nullptr)
+      fluid_model->record_kick(v, 0.5 * h);
   }
 
   template <int dim>

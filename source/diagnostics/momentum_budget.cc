@@ -64,7 +64,8 @@ namespace flotsam::diagnostics
       c.insert(c.end(), terms->begin(), terms->end());
     for (const char *name : {"boundary_pressure", "phase_fraction_defect",
                              "particle_pressure_defect", "gas_particle_drag_defect",
-                             "medium_particle_drag_defect"})
+                             "medium_particle_drag_defect", "gas_drag_in_transit_change",
+                             "medium_drag_in_transit_change"})
       c.push_back(name);
     for (const char *name : {"gas_imbalance", "medium_imbalance", "particle_imbalance",
                              "bed_imbalance"})
@@ -78,6 +79,7 @@ namespace flotsam::diagnostics
     const continuum::MomentumBudget &b,
     const dem::DEMSolver<dim>                                     &dem,
     const coupling::ParticleFluidCoupling<dim>                    *coupling,
+    const std::array<double, 2>                                   &drag_in_transit,
     const double                                                   gravity,
     const double                                                   dt,
     MPI_Comm                                                       comm)
@@ -134,6 +136,13 @@ namespace flotsam::diagnostics
     add("particle_pressure_defect", (local[1] - b.particle_pressure_share * depth) / depth);
     add("gas_particle_drag_defect", b.particle_drag[0] + local[2] / depth);
     add("medium_particle_drag_defect", b.particle_drag[1] + local[3] / depth);
+    // The momentum the particles gave up and the continua have not yet
+    // received is part of the bed's momentum: minus its change, like the
+    // other momentum changes. It is the drag defect, exactly.
+    add("gas_drag_in_transit_change", -(drag_in_transit[0] - drag_in_transit_before[0]) / dt);
+    add("medium_drag_in_transit_change",
+        -(drag_in_transit[1] - drag_in_transit_before[1]) / dt);
+    drag_in_transit_before = drag_in_transit;
     duration += dt;
   }
 

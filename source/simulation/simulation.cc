@@ -71,10 +71,17 @@ namespace flotsam
     }
 
     // What a resumed run must agree with; also for the user to read.
+    // The layout of a checkpoint's state and attached data; raised whenever
+    // it changes, so that a checkpoint of another version is refused with a
+    // message instead of failing in the middle of reading it. Checkpoints
+    // written before the number existed read as format 0.
+    constexpr unsigned int checkpoint_format = 1;
+
     struct CheckpointSummary
     {
       unsigned int dimension = 0;
       unsigned int coarse_cells = 0;
+      unsigned int format = 0;
 
       void
       write(const std::filesystem::path &file, const double time,
@@ -82,7 +89,8 @@ namespace flotsam
             const unsigned int n_ranks) const
       {
         std::ofstream out(file);
-        out << std::setprecision(17) << "dimension " << dimension << "\n"
+        out << std::setprecision(17) << "format " << checkpoint_format << "\n"
+            << "dimension " << dimension << "\n"
             << "coarse_cells " << coarse_cells << "\n"
             << "time " << time << "\n"
             << "step " << step << "\n"
@@ -103,6 +111,8 @@ namespace flotsam
               s.dimension = value;
             else if (key == "coarse_cells")
               s.coarse_cells = value;
+            else if (key == "format")
+              s.format = value;
           }
         return s;
       }
@@ -346,7 +356,7 @@ namespace flotsam
     TimerOutput::Scope t(timer, "DEM");
     if (coupling)
       {
-        coupling->begin_sub_cycle();
+        coupling->begin_sub_cycle(*dem);
         dem->fluid_fields_changed();
       }
     dem->advance_to(t_end);
@@ -362,7 +372,7 @@ namespace flotsam
       return;
     TimerOutput::Scope t(timer, "coupling");
     coupling->end_sub_cycle(last_dt);
-    coupling->deposit(continuum->particle_sources());
+    coupling->deposit(*dem, continuum->particle_sources());
   }
 
   template <int dim>
@@ -374,6 +384,7 @@ namespace flotsam
       return;
     TimerOutput::Scope t(timer, "diagnostics");
     budget.add_step(continuum_budget, *dem, coupling.get(),
+                    continuum->vertical_drag_in_transit(),
                     prm.control.template gravity<dim>().norm(), last_dt, comm);
   }
 
@@ -386,7 +397,7 @@ namespace flotsam
     TimerOutput::Scope t(timer, "mesh adaptation");
     adapt_mesh(tria, *dem, continuum.get(), prm.adaptation);
     if (coupling)
-      coupling->redeposit_after_mesh_change(continuum->particle_sources());
+      coupling->redeposit_after_mesh_change(*dem, continuum->particle_sources());
   }
 
   template <int dim>
@@ -572,6 +583,13 @@ namespace flotsam
       throw InputError("simulation/resume",
                        "there is no checkpoint in '" + dir.string() + "'");
     const auto saved = CheckpointSummary::read(dir / "summary.txt");
+    if (saved.format != checkpoint_format)
+      throw InputError("simulation/resume",
+                       "the checkpoint in '" + dir.string() + "' has format " +
+                         std::to_string(saved.format) + "; this flotsam reads format " +
+                         std::to_string(checkpoint_format) +
+                         " only (it was written by another version; start the run "
+                         "again or resume it with that version)");
     if (saved.dimension != dim || saved.coarse_cells != tria.n_cells(0))
       throw InputError("simulation/resume",
                        "the checkpoint in '" + dir.string() + "' is of a " +

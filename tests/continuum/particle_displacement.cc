@@ -11,9 +11,8 @@
 //
 // Then the steps change length as the application's do, and one is
 // retried: the particles keep filling at r, and each step gets the
-// deposit of the sub-cycle before it (the mean eps_p over that sub-cycle,
-// with the time between the centres of the last two sub-cycles), as the
-// coupling gives it. The particle volume the steps make room for,
+// deposit of the sub-cycle before it (eps_p where the particles are at its
+// end, with its length as the interval), as the coupling gives it. The particle volume the steps make room for,
 // sum of int S dt, must equal the volume the deposits brought,
 // int eps_p(end) - int eps_p(start), to 1e-10 once a step at least as long
 // as the particles' interval has taken up what was left (a source spread
@@ -119,7 +118,7 @@ main(int argc, char **argv)
   const auto volume = [&](const dealii::TrilinosWrappers::MPI::Vector &eps) {
     return W * H * eps(0);
   };
-  double t = 0., previous_span = 1e-3, last_span = 1e-3, displaced = 0.;
+  double t = 0., last_span = 1e-3, displaced = 0.;
   const double start = volume(bed.solver->particle_sources().eps_p_old);
   double       deposited = start;
   for (unsigned int n = 0; n < steps.size(); ++n)
@@ -127,21 +126,20 @@ main(int argc, char **argv)
       const bool retried = (n == 4);
       if (!retried)
         {
-          // The deposit of the sub-cycle that ended at t: its mean eps_p.
+          // The deposit of the sub-cycle that ended at t.
           dealii::TrilinosWrappers::MPI::Vector next(eps_p.locally_owned_elements(),
                                                      MPI_COMM_WORLD);
           next = 0.;
-          next.add(r * (t - 0.5 * last_span) + 0.02);
+          next.add(r * t + 0.02);
           eps_p                                        = next;
-          bed.solver->particle_sources().eps_p_interval = 0.5 * (previous_span + last_span);
+          bed.solver->particle_sources().interval = last_span;
           deposited                                    = volume(eps_p);
         }
       const auto report = bed.solver->advance(steps[n]);
       AssertThrow(report.accepted, dealii::ExcMessage(report.failure));
       displaced += report.displaced_volume;
       t += steps[n];
-      previous_span = last_span;
-      last_span     = steps[n];
+      last_span = steps[n];
     }
   test::check_relative("particle volume made room for [m^2] vs brought by the deposits",
                        displaced, deposited - start, 1e-10, 6);

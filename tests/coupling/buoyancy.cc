@@ -3,7 +3,8 @@
 // they hardly move) in the gently fluidized column of
 // tests/continuum/uniform_emulsion on 10 mm cells, at 1.5 cells above the
 // distributor, at 6 cm and at 12 cm. Over 0.3-0.8 s the mean pressure force
-// on each, -V grad p, must equal the local mixture density over rho_p,
+// on each (-V grad p averaged with the deposit kernel, doc/theory/coupling.md)
+// must equal the local mixture density over rho_p,
 // (eps_m rho_m + eps_g rho_g + eps_p rho_p)/rho_p, times its weight within
 // 2 %, with the mean fractions at the particle: the pressure gradient of a
 // suspension carries the weight of the mixture. (The particle's own eps_p

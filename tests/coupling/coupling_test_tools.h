@@ -135,11 +135,11 @@ namespace test
           dt *= 0.5;
           AssertThrow(dt >= prm.control.minimum_time_step, dealii::ExcMessage(report.failure));
         }
-      coupling->begin_sub_cycle();
+      coupling->begin_sub_cycle(*dem);
       dem->fluid_fields_changed();
       dem->advance_to(time + dt);
       coupling->end_sub_cycle(dt);
-      coupling->deposit(continuum->particle_sources());
+      coupling->deposit(*dem, continuum->particle_sources());
       time += dt;
       return dt;
     }

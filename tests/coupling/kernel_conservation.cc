@@ -5,7 +5,8 @@
 // to 1e-12 relative, with integrals of the finite element fields computed
 // here by quadrature:
 //   int eps_p dx           = N V / t_slab           (volume)
-//   int f_pg + f_pm dx     = -sum_i F_drag,i / t_slab (momentum, M14-M15)
+//   int I_pg + I_pm dx     = -sum_i F_drag,i dt / t_slab (momentum, M14-M15;
+//                             the impulse the continua have to receive)
 // and that every particle felt a drag (the invariant is not 0 = 0).
 // One particle falls at 3 m/s through the freeboard from 1 mm above the
 // partition (on 2 ranks, p4est gives rank 0 the cells up to y = 0.12 for
@@ -67,7 +68,7 @@ main(int argc, char **argv)
           cell->set_refine_flag();
       tria.execute_coarsening_and_refinement();
     });
-  bed.step(1e-3);
+  const double dt = bed.step(1e-3);
 
   const auto &sources = bed.continuum->particle_sources();
   const auto &dof_s   = bed.continuum->scalar_dof_handler();
@@ -86,8 +87,8 @@ main(int argc, char **argv)
         fv_v.reinit(typename DoFHandler<2>::active_cell_iterator(&bed.tria, cell->level(),
                                                                  cell->index(), &dof_v));
         fv_s.get_function_values(sources.eps_p, e);
-        fv_v[FEValuesExtractors::Vector(0)].get_function_values(sources.drag_force, fg);
-        fv_v[FEValuesExtractors::Vector(2)].get_function_values(sources.drag_force, fm);
+        fv_v[FEValuesExtractors::Vector(0)].get_function_values(sources.drag_impulse, fg);
+        fv_v[FEValuesExtractors::Vector(2)].get_function_values(sources.drag_impulse, fm);
         for (unsigned int q = 0; q < quad.size(); ++q)
           {
             volume += e[q] * fv_s.JxW(q);
@@ -99,7 +100,7 @@ main(int argc, char **argv)
     momentum[a] = Utilities::MPI::sum(momentum[a], MPI_COMM_WORLD);
 
   const double V_total = seeds.size() * M_PI * d * d * d / 6. / slab;
-  const Tensor<1, 2> drag = bed.coupling->total_particle_drag() / slab;
+  const Tensor<1, 2> drag = bed.coupling->total_particle_drag() * dt / slab;
   unsigned int without_drag = 0;
   for (const auto &[id, f] : bed.coupling->particle_forces())
     if ((f.gas_drag + f.medium_drag).norm() == 0.)
@@ -116,7 +117,7 @@ main(int argc, char **argv)
   test::out() << "particles " << bed.dem->n_particles() << " on " << ranks_with_particles
               << " rank(s), mesh cells " << bed.tria.n_global_active_cells() << std::endl;
   test::check_relative("int eps_p dx [m^2] vs N V / t_slab", volume, V_total, 1e-12);
-  test::check_below("|int (f_pg + f_pm) dx + sum F_drag / t_slab| / |sum F_drag / t_slab|",
+  test::check_below("|int (I_pg + I_pm) dx + sum F_drag dt / t_slab| / |sum F_drag dt / t_slab|",
                     (momentum + drag).norm() / drag.norm(), 1e-12);
   test::check_below("particles that felt no drag", without_drag, 0.);
   test::check_relative("ranks that deposited the crossing particle", crossing_ranks,

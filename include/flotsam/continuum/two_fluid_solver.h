@@ -223,27 +223,45 @@ namespace flotsam::continuum
     void
     serialize(Archive &ar, const unsigned int)
     {
-      ar &sources.eps_p_interval;
+      ar &sources.interval;
     }
 
-    // Nodal values of the particles' kernel sums (coupling). The drag of
-    // the particles on phase k is drag_force + A_k (u_k^n - u_k) with A_k its
-    // drag coefficient: drag_force is the force at the velocities of t^n,
-    // -sum K V D (u_k(x_i) - v_i), and A_k makes its change over the step
-    // implicit. So at u = u^n the continua receive exactly minus the drag
-    // the particles felt.
+    // Nodal values of the particles' kernel sums (coupling). The particles
+    // hand over momentum as an impulse, not as a force: drag_impulse is what
+    // they gave up over their sub-cycles and the continua have not yet
+    // received. A step of dt receives the force drag_impulse / max(interval,
+    // dt) plus the implicit change A_k (u_k^n - u_k) with A_k the drag
+    // coefficient, and deliver_particle_drag() takes what the step received
+    // off the impulse. So the continua receive exactly what the particles
+    // gave, whatever the step lengths, and the implicit part is paid back by
+    // the next step (doc/theory/coupling.md).
     struct ParticleSources
     {
       Vector eps_p, eps_p_old;      // scalar layout [-]
       Vector drag_coefficient_gas;  // scalar layout, A = sum K V D [kg/(m^3 s)]
       Vector drag_coefficient_medium;
-      Vector drag_force;            // velocity layout [N/m^3]
-      // The time over which eps_p changed from eps_p_old [s]: the rate of
-      // change is a property of the particles' motion, not of the length
-      // of the step that uses it (a retried, shorter step must not see a
-      // larger displacement source). 0: the step's own length.
-      double eps_p_interval = 0.;
+      Vector drag_impulse;          // velocity layout [N s/m^3]
+      // The time over which the particles brought the change of eps_p from
+      // eps_p_old and the drag impulse [s]: rates of change are a property
+      // of the particles' motion, not of the length of the step that uses
+      // them (a retried, shorter step must not see a larger displacement
+      // source or drag). 0: the step's own length.
+      double interval = 0.;
     };
+    // The particles' drag impulse still to be received, summed over the
+    // nodes (vertical component; gas, medium) [N s] per unit depth in 2D
+    // (collective).
+    std::array<double, 2>
+    vertical_drag_in_transit() const;
+    // The nodal lumped pressure gradient int phi_j grad p / int phi_j
+    // (velocity layout, in the gas components): with the lumped volumes,
+    // the adjoint of the particle volume deposit in the pressure force
+    // (coupling).
+    Vector
+    nodal_pressure_gradient() const
+    {
+      return nodal_gradient(p);
+    }
     ParticleSources &
     particle_sources();
     const ParticleSources &
@@ -361,10 +379,14 @@ namespace flotsam::continuum
     // share the step displaced (1: all of it).
     void
     accept_new_state(double displaced_share = 1.);
-    // The time over which the displacement source of a step of dt spreads
-    // the change of eps_p: the particles' own interval, at least dt [s].
+    // The drag the accepted step of dt received, taken off the impulse.
+    void
+    deliver_particle_drag(double dt);
+    // The time over which a step of dt spreads the particles' sources (the
+    // change of eps_p, the drag impulse): their own interval, at least dt
+    // [s].
     double
-    displacement_time(double dt) const;
+    source_interval(double dt) const;
     double
     displaced_volume(double dt) const;
 
@@ -440,6 +462,8 @@ namespace flotsam::continuum
     Vector pressure_correction;
     mutable Vector gas_fraction_output;
     ParticleSources sources;
+    // The step's share of the drag impulse [N/m^3] (velocity layout).
+    Vector particle_drag_force;
 
     using Transfer =
       dealii::parallel::distributed::SolutionTransfer<dim, Vector, dim>;

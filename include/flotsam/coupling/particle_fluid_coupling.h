@@ -77,9 +77,12 @@ namespace flotsam::coupling
     reinit();
 
     // A DEM sub-cycle starts with the current continuum fields: the cached
-    // field values are refreshed and the averages restart.
+    // field values are refreshed, the sums restart, and each particle's
+    // pressure force for the sub-cycle is the adjoint of its volume deposit,
+    // -V sum_j K(x_j) int phi_j grad p, with the kernel at the positions the
+    // deposit used (the particles have not moved since; collective).
     void
-    begin_sub_cycle();
+    begin_sub_cycle(const dem::DEMSolver<dim> &dem);
 
     // DEM callback: the fluid forces on the local particles for their
     // current state, in the semi-implicit form of dem::FluidForces; each
@@ -87,6 +90,10 @@ namespace flotsam::coupling
     void
     evaluate(const dem::ParticleState<dim> &state,
              dem::FluidForces<dim>         &forces) override;
+    // DEM callback: the impulses of a half kick, with the coefficients and
+    // fluid velocities of the last evaluate().
+    void
+    record_kick(const std::vector<Tensor<1, dim>> &velocity, double duration) override;
 
     // The sub-cycle, of length span [s], is over: its averages become the
     // particle forces and the sources that deposit() spreads.
@@ -100,7 +107,8 @@ namespace flotsam::coupling
     // Also the time between the centres of the last two averaging windows,
     // over which eps_p changed from its old level.
     void
-    deposit(typename continuum::TwoFluidSolver<dim>::ParticleSources &sources) const;
+    deposit(const dem::DEMSolver<dim>                                &dem,
+            typename continuum::TwoFluidSolver<dim>::ParticleSources &sources) const;
     // The start of a run, before any sub-cycle: the particles' volume at
     // their current positions (no drag), also as the old level, so that the
     // first step has no displacement source (collective).
@@ -115,6 +123,7 @@ namespace flotsam::coupling
     // repartition moved the particle to another rank.
     void
     redeposit_after_mesh_change(
+      const dem::DEMSolver<dim>                                &dem,
       typename continuum::TwoFluidSolver<dim>::ParticleSources &sources);
 
     // Per local particle (by id): the averaged forces of the last sub-cycle.
@@ -141,7 +150,7 @@ namespace flotsam::coupling
     void
     serialize(Archive &ar, const unsigned int)
     {
-      ar &span_of_last_cycle &span_of_cycle_before;
+      ar &span_of_last_cycle;
     }
 
     // What one particle's volume is spread over across the plane: the slab
@@ -167,19 +176,23 @@ namespace flotsam::coupling
     {
       bool                                       valid = false;
       Point<dim>                                 lower, upper;
-      std::array<double, n_vertices>             eps_m, eps_p, p;
+      std::array<double, n_vertices>             eps_m, eps_p;
       std::array<Tensor<1, dim>, n_vertices>     u_g, u_m;
       typename dealii::DoFHandler<dim>::active_cell_iterator cell;
     };
 
-    // Sums over the samples of a sub-cycle.
+    // Sums over the samples (evaluations) and the kicks of a sub-cycle on
+    // this rank.
     struct Accumulator
     {
       unsigned int   n_samples     = 0;
       unsigned int   density_class = 0;
       Point<dim>     position;     // sum of x_i
       double         coefficient_gas = 0., coefficient_medium = 0.; // sum V D
-      Tensor<1, dim> gas_drag, medium_drag, pressure; // sums of the forces on i
+      // The impulses the kicks gave the particle [N s], and the time the
+      // kicks covered [s].
+      Tensor<1, dim> gas_impulse, medium_impulse, pressure_impulse;
+      double         time = 0.;
     };
 
     struct Record
@@ -193,8 +206,21 @@ namespace flotsam::coupling
     struct Fields
     {
       double         eps_m, eps_p, eps_g;
-      Tensor<1, dim> u_g, u_m, grad_p;
+      Tensor<1, dim> u_g, u_m;
     };
+    // What the last evaluate() gave local particle i, for its kicks.
+    struct Drag
+    {
+      Accumulator   *sums = nullptr; // null: outside this rank's fields
+      double         coefficient_gas = 0., coefficient_medium = 0.; // V D
+      Tensor<1, dim> u_g, u_m, pressure;
+    };
+    std::vector<Drag> drag_of_local_particle;
+    // Per particle (of all ranks, by id): its pressure force in this
+    // sub-cycle [N].
+    std::unordered_map<unsigned long long, Tensor<1, dim>> pressure_force;
+    Tensor<1, dim>
+    adjoint_pressure_force(const Point<dim> &x, const dealii::Vector<double> &grad_p) const;
     bool
     fields_at(const Point<dim> &x, CellCache &cache) const;
     Fields
@@ -236,23 +262,20 @@ namespace flotsam::coupling
     bucket_of(const std::array<int, dim> &b) const;
 
     std::unordered_map<unsigned long long, Record> records;
-    // The averages of the last sub-cycle, per local particle.
+    // The last sub-cycle, per particle sampled on this rank: a particle
+    // that changed rank in the middle is deposited by both, each with what
+    // it received there and its share of the time (else its drag
+    // coefficient would count twice).
     struct Average
     {
-      // The share of the sub-cycle the particle was sampled on this rank:
-      // a particle that changed rank in the middle is deposited by both,
-      // each with its share (else its volume would count twice).
-      double         presence;
       Point<dim>     position;
       double         coefficient_gas, coefficient_medium; // V D [kg/s]
-      Tensor<1, dim> gas_drag, medium_drag;              // on the particle [N]
+      Tensor<1, dim> gas_impulse, medium_impulse;         // on the particle [N s]
     };
     std::vector<Average> averages;
-    // The lengths of the last two sub-cycles (0 for the instantaneous
-    // deposit at the start) [s].
-    double span_of_last_cycle = 0., span_of_cycle_before = 0.;
-    // evaluate() calls in this sub-cycle: the same on every rank.
-    unsigned int n_evaluations = 0;
+    // The length of the last sub-cycle (0 for the instantaneous deposit at
+    // the start) [s].
+    double span_of_last_cycle = 0.;
     std::unordered_map<unsigned long long, ParticleFluidForces<dim>> forces_of_last_cycle;
     std::unique_ptr<dealii::GridTools::Cache<dim, dim>> grid_cache;
     // Hanging nodes of the scalar and velocity layouts.

@@ -87,6 +87,16 @@ namespace flotsam::dem
     // current state.
     virtual void
     evaluate(const ParticleState<dim> &state, FluidForces<dim> &forces) = 0;
+    // After each half kick of the given duration [s], the local particles'
+    // new velocities: the drag impulse of the kick is duration times the
+    // coefficient times (fluid velocity - new velocity), exactly, which a
+    // model that hands the reaction back to the fluid adds up.
+    virtual void
+    record_kick(const std::vector<Tensor<1, dim>> &velocity, const double duration)
+    {
+      (void)velocity;
+      (void)duration;
+    }
   };
 
   // The discrete element model of doc/theory/model.md section 4. Particles are

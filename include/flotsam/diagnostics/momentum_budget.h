@@ -5,6 +5,7 @@
 #include <flotsam/coupling/particle_fluid_coupling.h>
 #include <flotsam/dem/dem_solver.h>
 
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -25,12 +26,15 @@ namespace flotsam::diagnostics
     static std::vector<std::string>
     columns();
 
-    // After an accepted continuum step of length dt and the DEM sub-cycle
-    // over it (collective).
+    // After an accepted continuum step of length dt, the DEM sub-cycle over
+    // it and the deposit; drag_in_transit: the vertical drag impulse the
+    // continua have still to receive after the deposit (gas, medium;
+    // TwoFluidSolver::vertical_drag_in_transit) (collective).
     void
     add_step(const continuum::MomentumBudget &budget,
              const dem::DEMSolver<dim>                                     &dem,
              const coupling::ParticleFluidCoupling<dim>                    *coupling,
+             const std::array<double, 2>                                   &drag_in_transit,
              double                                                         gravity,
              double                                                         dt,
              MPI_Comm                                                       comm);
@@ -45,7 +49,7 @@ namespace flotsam::diagnostics
     void
     serialize(Archive &ar, const unsigned int)
     {
-      ar &sums &duration &particle_momentum_at_start &started;
+      ar &sums &duration &particle_momentum_at_start &started &drag_in_transit_before;
     }
 
   private:
@@ -53,6 +57,7 @@ namespace flotsam::diagnostics
     double                        duration                   = 0.;
     double                        particle_momentum_at_start = 0.;
     bool                          started                    = false;
+    std::array<double, 2>         drag_in_transit_before{{0., 0.}};
   };
 } // namespace flotsam::diagnostics
 
