@@ -4,7 +4,7 @@ find_package(deal.II 9.4 REQUIRED
   HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
 deal_ii_initialize_cached_variables()
 
-project(flotsam CXX)
+project(flotsam VERSION 0.1.0 LANGUAGES CXX)
 
 file(GLOB_RECURSE FLOTSAM_LIBRARY_SOURCES
   ${CMAKE_SOURCE_DIR}/source/core/*.cc
@@ -16,7 +16,16 @@ file(GLOB_RECURSE FLOTSAM_LIBRARY_SOURCES
   ${CMAKE_SOURCE_DIR}/source/simulation/*.cc
   ${CMAKE_SOURCE_DIR}/source/app/application.cc)
 
-add_library(flotsam-core SHARED ${FLOTSAM_LIBRARY_SOURCES})
+# The version and commit for the run banner, refreshed at every build.
+set(FLOTSAM_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version.cc)
+add_custom_target(flotsam-version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUTPUT=${FLOTSAM_VERSION_SOURCE} -DVERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/scripts/version-info.cmake
+  BYPRODUCTS ${FLOTSAM_VERSION_SOURCE})
+
+add_library(flotsam-core SHARED ${FLOTSAM_LIBRARY_SOURCES} ${FLOTSAM_VERSION_SOURCE})
+add_dependencies(flotsam-core flotsam-version)
 target_include_directories(flotsam-core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(flotsam-core)
 # The Debug build exists for deal.II's assertions, which stay on; at -O0 the

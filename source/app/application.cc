@@ -5,10 +5,13 @@
 #include <flotsam/app/application.h>
 #include <flotsam/core/input_error.h>
 #include <flotsam/core/parameters.h>
+#include <flotsam/io/run_log.h>
 #include <flotsam/simulation/simulation.h>
 
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -45,6 +48,8 @@ namespace flotsam
   run_application(int argc, char **argv)
   {
     const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+    // From the first line: the run's log.txt (only rank 0 prints).
+    std::unique_ptr<io::RunLog> log = root ? std::make_unique<io::RunLog>() : nullptr;
 
     bool        print_parameters = false, dry_run = false, resume = false;
     std::string filename;
@@ -111,13 +116,25 @@ namespace flotsam
     };
 
     Parameters parameters;
+    RunRecord  record;
     try
       {
-        if (!std::ifstream(filename))
+        std::ifstream input(filename);
+        if (!input)
           return report("cannot open the file");
+        record.input_text.assign(std::istreambuf_iterator<char>(input),
+                                 std::istreambuf_iterator<char>());
         prm.parse_input(filename);
         parameters.parse_parameters(prm);
         parameters.control.resume = parameters.control.resume || resume;
+        std::ostringstream used;
+        used << "# Every entry of " << filename
+             << " with the value this run used, defaults included.\n";
+        prm.print_parameters(used, dealii::ParameterHandler::OutputStyle(
+                                     dealii::ParameterHandler::ShortPRM |
+                                     dealii::ParameterHandler::KeepDeclarationOrder));
+        record.parameters_used = used.str();
+        record.log             = log.get();
       }
     catch (const InputError &e)
       {
@@ -130,7 +147,7 @@ namespace flotsam
 
     try
       {
-        run_simulation(parameters, dry_run);
+        run_simulation(parameters, dry_run, record);
       }
     catch (const InputError &e)
       {

@@ -189,6 +189,19 @@ namespace flotsam::continuum
     theta_once_per_step       = prm.get_bool("granular temperature once per step");
     prm.leave_subsection();
 
+    if (gas.density <= 0.)
+      throw InputError("gas/density", "must be > 0");
+    if (gas.viscosity <= 0.)
+      throw InputError("gas/viscosity", "must be > 0 (the gas drag and the gas "
+                                        "momentum equation divide by it)");
+    // Beyond Mach 0.3 (about 100 m/s in air) the gas is not incompressible,
+    // which the model assumes; fluidized beds run at well below 10 m/s.
+    if (inlet_superficial_velocity > 100.)
+      throw InputError("gas/inlet superficial velocity",
+                       "must be at most 100 m/s (the gas is modelled as "
+                       "incompressible); fluidized beds run below 10 m/s");
+    if (medium.density <= 0.)
+      throw InputError("medium/density", "must be > 0");
     if (initial_volume_fraction > medium.packing_fraction + 1e-12)
       throw InputError("medium/initial volume fraction",
                        "is above the packed volume fraction");

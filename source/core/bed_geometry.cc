@@ -9,6 +9,7 @@
 #include <flotsam/core/bed_geometry.h>
 #include <flotsam/core/input_error.h>
 
+#include <algorithm>
 #include <fstream>
 
 namespace flotsam
@@ -27,8 +28,8 @@ namespace flotsam
                       "Bed depth, along y in 3D; unused in 2D [m].");
     prm.declare_entry("cells", "72, 114",
                       Patterns::List(Patterns::Integer(1), 2, 3),
-                      "Number of mesh cells per direction: x, height (2D) or "
-                      "x, depth, height (3D) [-].");
+                      "Number of mesh cells along the width, the height and "
+                      "(3D) the depth, in the order of the entries above [-].");
     prm.declare_entry("mesh file", "", Patterns::Anything(),
                       "Optional gmsh .msh file with the bed mesh; it must "
                       "span the box given by width/height/depth and use the "
@@ -68,8 +69,11 @@ namespace flotsam
                          " values for a " + std::to_string(dim) +
                          "D simulation, got " + std::to_string(c.size()));
     cells = {{1, 1, 1}};
-    for (unsigned int d = 0; d < c.size() && d < 3; ++d)
-      cells[d] = c[d];
+    if (c.size() == 2)
+      cells = {{static_cast<unsigned int>(c[0]), static_cast<unsigned int>(c[1]), 1}};
+    else if (c.size() == 3) // width, height, depth -> x, y (depth), z (height)
+      cells = {{static_cast<unsigned int>(c[0]), static_cast<unsigned int>(c[2]),
+                static_cast<unsigned int>(c[1])}};
     // A bed that fills the domain is allowed: closed-box tests use it.
     if (static_bed_height > height)
       throw InputError("medium/initial bed height",
@@ -79,6 +83,21 @@ namespace flotsam
     if (!mesh_file.empty() && !std::ifstream(mesh_file))
       throw InputError("geometry/mesh file",
                        "cannot open '" + mesh_file + "'");
+  }
+
+  double
+  BedGeometry::cell_aspect_ratio(const unsigned int dim) const
+  {
+    if (!mesh_file.empty())
+      return 1.;
+    double smallest = width / cells[0], largest = smallest;
+    for (unsigned int d = 1; d < dim; ++d)
+      {
+        const double h = (d == dim - 1 ? height : depth) / cells[d];
+        smallest       = std::min(smallest, h);
+        largest        = std::max(largest, h);
+      }
+    return largest / smallest;
   }
 
   template <int dim>

@@ -30,6 +30,11 @@ namespace flotsam
                       "Simulated time between rows of timeseries.csv [s].");
     prm.declare_entry("progress interval", "5", Double(0.),
                       "Wall time between progress lines on screen [s].");
+    prm.declare_entry("print run banner", "true", Bool(),
+                      "Start the screen output with the flotsam version and "
+                      "commit, the deal.II version, the number of ranks and the "
+                      "date; false keeps the screen the same from run to run, "
+                      "as the regression tests need [-].");
     prm.declare_entry("timer summary", "true", Bool(),
                       "Print the wall time spent per part of the algorithm "
                       "at the end of the run [-].");
@@ -96,6 +101,7 @@ namespace flotsam
     diagnostics_interval   = prm.get_double("diagnostics interval");
     progress_interval_wall = prm.get_double("progress interval");
     timer_summary          = prm.get_bool("timer summary");
+    print_banner           = prm.get_bool("print run banner");
     report_rejected_steps  = prm.get_bool("report rejected steps");
     echo_timeseries        = prm.get_bool("echo diagnostics");
     gravity_magnitude      = prm.get_double("gravity");

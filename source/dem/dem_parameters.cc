@@ -81,6 +81,10 @@ namespace flotsam::dem
                        "must be in (0, 1]");
     if (contact_law.normal_stiffness <= 0.)
       throw InputError("particles/normal stiffness", "must be > 0");
+    if (densities.empty())
+      throw InputError("particles/densities",
+                       "give at least one density (with 'number per density = 0' "
+                       "for a run without particles)");
     for (unsigned int a = 0; a < densities.size(); ++a)
       if (densities[a] <= 0.)
         throw InputError("particles/densities", "every density must be > 0");

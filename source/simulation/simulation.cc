@@ -13,6 +13,8 @@
 #include <boost/serialization/vector.hpp>
 
 #include <flotsam/core/input_error.h>
+#include <flotsam/core/version.h>
+#include <flotsam/io/run_log.h>
 #include <flotsam/simulation/mesh_adaptation.h>
 #include <flotsam/simulation/simulation.h>
 
@@ -24,6 +26,8 @@
 #include <iomanip>
 #include <numeric>
 #include <sstream>
+
+#include <unistd.h>
 
 namespace flotsam
 {
@@ -120,8 +124,11 @@ namespace flotsam
   } // namespace
 
   template <int dim>
-  Simulation<dim>::Simulation(const Parameters &parameters, MPI_Comm comm)
+  Simulation<dim>::Simulation(const Parameters &parameters,
+                              MPI_Comm          comm,
+                              const RunRecord  &record)
     : prm(parameters)
+    , record(record)
     , comm(comm)
     , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
     , timer(comm,
@@ -177,7 +184,23 @@ namespace flotsam
       }
     if (!prm.control.resume)
       proposed_dt = prm.control.initial_time_step;
+    check_output_directory();
+    print_setup();
+  }
 
+  template <int dim>
+  void
+  Simulation<dim>::print_setup() const
+  {
+    if (prm.control.print_banner)
+      {
+        const std::time_t now = std::time(nullptr);
+        char              date[32];
+        std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+        pcout << "flotsam " << version() << " (commit " << commit() << "), deal.II "
+              << DEAL_II_PACKAGE_VERSION << ", " << Utilities::MPI::n_mpi_processes(comm)
+              << " MPI rank(s), " << date << std::endl;
+      }
     pcout << "flotsam: " << dim << "D bed " << prm.geometry.width << " m x ";
     if (dim == 3)
       pcout << prm.geometry.depth << " m x ";
@@ -194,6 +217,39 @@ namespace flotsam
             << prm.fluid.static_bed_height << " m at eps_m = "
             << prm.fluid.initial_volume_fraction << ", inlet "
             << prm.fluid.inlet_superficial_velocity << " m/s" << std::endl;
+    if (continuum)
+      {
+        using continuum::GranularTemperatureModel;
+        using continuum::MediumWallModel;
+        const auto &f = prm.fluid;
+        const bool  pde = f.granular_temperature_model == GranularTemperatureModel::pde;
+        const bool  jj  = f.wall_model == MediumWallModel::johnson_jackson;
+        pcout << "flotsam: closures: Theta "
+              << (pde ? "from the granular energy PDE" :
+                  f.granular_temperature_model == GranularTemperatureModel::algebraic ?
+                        "algebraic (local equilibrium)" :
+                        "constant")
+              << ", medium walls "
+              << (jj ? "Johnson-Jackson" :
+                  f.wall_model == MediumWallModel::free_slip ? "free slip" : "no slip")
+              << ", gas walls " << (f.gas_wall_slip ? "free slip" : "no slip")
+              << ", gas-medium drag Gidaspow"
+              << (f.drag_switch == closures::DragSwitch::arctan_blend ? " (blended)" : "")
+              << (coupling ? "; particles coupled (gas drag Gidaspow, medium drag Syamlal)" :
+                             "")
+              << std::endl;
+        if (!pde || !jj)
+          pcout << "flotsam: note: the reference cases use the granular energy PDE and "
+                   "Johnson-Jackson medium walls (medium/granular temperature model = pde, "
+                   "medium/wall model = johnson jackson; doc/cases.md), this run does not"
+                << std::endl;
+      }
+    const double aspect = prm.geometry.cell_aspect_ratio(dim);
+    if (aspect > 2.)
+      pcout << "flotsam: warning: the mesh cells are " << aspect
+            << " times longer one way than another; the closures and the coupling "
+               "kernel assume nearly square cells (geometry/cells: width, height"
+            << (dim == 3 ? ", depth" : "") << ")" << std::endl;
   }
 
   template <int dim>
@@ -205,7 +261,56 @@ namespace flotsam
 
   template <int dim>
   void
-  Simulation<dim>::prepare_output_directory()
+  Simulation<dim>::print_cost_estimate()
+  {
+    namespace fs = std::filesystem;
+    const bool  root   = Utilities::MPI::this_mpi_process(comm) == 0;
+    std::string folder = root ? (fs::temp_directory_path() /
+                                 ("flotsam-dry-run-" + std::to_string(::getpid())))
+                                  .string() :
+                                std::string();
+    folder = Utilities::MPI::broadcast(comm, folder, 0);
+    if (root)
+      fs::create_directories(folder);
+    MPI_Barrier(comm);
+    auto kept = std::move(snapshots);
+    snapshots = std::make_unique<io::SnapshotWriter<dim>>(folder, prm.particles.slab_thickness);
+    write_snapshot();
+    --n_snapshots;
+    snapshots.reset();
+    snapshots = std::move(kept);
+    MPI_Barrier(comm);
+    double bytes = 0.;
+    if (root)
+      {
+        for (const auto &f : fs::recursive_directory_iterator(folder))
+          if (f.is_regular_file())
+            bytes += f.file_size();
+        fs::remove_all(folder);
+      }
+    bytes = Utilities::MPI::broadcast(comm, bytes, 0);
+
+    const double left = prm.control.end_time - time;
+    const double n_snapshots_left =
+      prm.control.output_interval > 0. ?
+        std::floor(left / prm.control.output_interval * (1. + 1e-12)) +
+          (prm.control.resume ? 0. : 1.) :
+        0.;
+    const auto count = [](const double x) { return static_cast<unsigned long long>(x); };
+    std::ostringstream line;
+    line << std::setprecision(3) << "flotsam: dry run: " << count(n_snapshots_left)
+         << " snapshots of " << bytes / 1e6 << " MB (" << n_snapshots_left * bytes / 1e9
+         << " GB in all), " << count(std::ceil(left / dem->time_step()))
+         << " DEM steps of " << dem->time_step() << " s";
+    if (continuum)
+      line << ", at least " << count(std::ceil(left / prm.control.maximum_time_step))
+           << " continuum steps (at the maximum time step)";
+    pcout << line.str() << std::endl;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::check_output_directory() const
   {
     const std::filesystem::path dir(prm.control.output_directory);
     const bool earlier_run = std::filesystem::exists(dir / "timeseries.csv");
@@ -214,9 +319,47 @@ namespace flotsam
                        "'" + dir.string() +
                          "' holds the results of an earlier run; choose "
                          "another directory or set 'overwrite output = true'");
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::write_run_record()
+  {
+    // A resumed run may come from another file (a later end time, say):
+    // its files replace the first ones, its screen continues the log.
+    std::string failure;
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      {
+        const std::filesystem::path dir(prm.control.output_directory);
+        for (const auto &[name, text] :
+             {std::make_pair("original.prm", &record.input_text),
+              std::make_pair("parameters.prm", &record.parameters_used)})
+          if (!text->empty())
+            {
+              std::ofstream file(dir / name);
+              file << *text;
+              if (!file)
+                failure = (dir / name).string();
+            }
+        if (record.log != nullptr &&
+            !record.log->open((dir / "log.txt").string(), prm.control.resume))
+          failure = (dir / "log.txt").string();
+      }
+    failure = Utilities::MPI::broadcast(comm, failure, 0);
+    if (!failure.empty())
+      throw RunError("cannot write '" + failure + "' (disk full, or no permission?)");
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::prepare_output_directory()
+  {
+    const std::filesystem::path dir(prm.control.output_directory);
+    check_output_directory();
     if (Utilities::MPI::this_mpi_process(comm) == 0)
       std::filesystem::create_directories(dir);
     MPI_Barrier(comm);
+    write_run_record();
 
     // A resumed run continues the files of the earlier one from where they
     // stood at the checkpoint. Only rank 0 writes them; its failure stops
@@ -752,18 +895,20 @@ namespace flotsam
 
   template <int dim>
   void
-  run_dimension(const Parameters &parameters, const bool dry_run)
+  run_dimension(const Parameters &parameters, const bool dry_run, const RunRecord &record)
   {
     // Errors are collective (every rank throws); they leave the simulation
     // only after it is destroyed, so that its timer does not report on a
     // run that never happened.
     std::exception_ptr failure;
     {
-      Simulation<dim> simulation(parameters, MPI_COMM_WORLD);
+      Simulation<dim> simulation(parameters, MPI_COMM_WORLD, record);
       try
         {
           simulation.setup();
-          if (!dry_run)
+          if (dry_run)
+            simulation.print_cost_estimate();
+          else
             simulation.run();
         }
       catch (...)
@@ -777,12 +922,12 @@ namespace flotsam
   }
 
   void
-  run_simulation(const Parameters &parameters, const bool dry_run)
+  run_simulation(const Parameters &parameters, const bool dry_run, const RunRecord &record)
   {
     if (parameters.control.dimension == 2)
-      run_dimension<2>(parameters, dry_run);
+      run_dimension<2>(parameters, dry_run, record);
     else
-      run_dimension<3>(parameters, dry_run);
+      run_dimension<3>(parameters, dry_run, record);
   }
 
   template class Simulation<2>;

@@ -1,4 +1,4 @@
-// Packed bed against Ergun in 3D, 4 x 2 x 40 cells (ergun_tools.h).
+// Packed bed against Ergun in 3D, 4 x 40 x 2 cells (width, height, depth; ergun_tools.h).
 
 #include "ergun_tools.h"
 
@@ -11,7 +11,7 @@ main(int argc, char **argv)
       set width  = 0.02
       set depth  = 0.01
       set height = 0.2
-      set cells  = 4, 2, 40
+      set cells  = 4, 40, 2
     end
   )");
   return test::exit_code();

@@ -43,6 +43,7 @@ main(int argc, char **argv)
           set overwrite output     = true
           set progress interval    = 0
           set timer summary        = false
+          set print run banner     = false
         end
         subsection time stepping
           set initial time step = 1e-4

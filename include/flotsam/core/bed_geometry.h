@@ -30,6 +30,8 @@ namespace flotsam
     double                      width;
     double                      height;
     double                      depth;
+    // Cells per coordinate direction (x, then y/z as in extent()); the input
+    // entry lists them as width, height[, depth].
     std::array<unsigned int, 3> cells;
     std::string                 mesh_file;
     double                      static_bed_height;
@@ -43,6 +45,11 @@ namespace flotsam
     template <int dim>
     double
     extent(const unsigned int d) const;
+
+    // The largest ratio of two edges of a structured mesh's cells (1 for
+    // squares; 1 with a mesh file, whose cells are the file's business).
+    double
+    cell_aspect_ratio(unsigned int dim) const;
 
     template <int dim>
     void

@@ -20,6 +20,7 @@ namespace flotsam
     double       diagnostics_interval;
     double       progress_interval_wall;
     bool         timer_summary;
+    bool         print_banner;
     bool         echo_timeseries;
     bool         report_rejected_steps;
     double       gravity_magnitude;

@@ -20,16 +20,32 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <string>
 
 namespace flotsam
 {
+  namespace io
+  {
+    class RunLog;
+  }
+
+  // What a run records about itself in its output directory
+  // (doc/running.md): the parameter file as given (original.prm), every
+  // entry with the value used (parameters.prm) and the screen (log.txt).
+  struct RunRecord
+  {
+    std::string input_text;
+    std::string parameters_used;
+    io::RunLog *log = nullptr; // on rank 0; null: no log.txt
+  };
+
   // One run: owns the mesh and the physics, and the order of operations
   // (doc/theory/numerics.md "Reference time step").
   template <int dim>
   class Simulation
   {
   public:
-    Simulation(const Parameters &parameters, MPI_Comm comm);
+    Simulation(const Parameters &parameters, MPI_Comm comm, const RunRecord &record = {});
 
     // Mesh, particles and every input check; writes nothing.
     void
@@ -38,10 +54,24 @@ namespace flotsam
     run();
     void
     suppress_timer_summary();
+    // For --dry-run, after setup(): what the run will write and how many
+    // steps it will take (one snapshot is written to a scratch folder and
+    // measured, then removed).
+    void
+    print_cost_estimate();
 
   private:
+    // Refuses a directory that holds an earlier run (unless overwriting or
+    // resuming): part of the input check, so --dry-run does it too.
+    void
+    check_output_directory() const;
     void
     prepare_output_directory();
+    void
+    write_run_record();
+    // The set-up lines: banner, mesh, particles, continuum, closures.
+    void
+    print_setup() const;
     double
     next_time_step() const;
     double
@@ -77,6 +107,7 @@ namespace flotsam
     print_summary();
 
     const Parameters                               prm;
+    const RunRecord                                record;
     MPI_Comm                                       comm;
     dealii::ConditionalOStream                     pcout;
     dealii::TimerOutput                            timer;
@@ -106,7 +137,7 @@ namespace flotsam
 
   // Run (or only set up, for --dry-run) in the dimension of the parameters.
   void
-  run_simulation(const Parameters &parameters, bool dry_run);
+  run_simulation(const Parameters &parameters, bool dry_run, const RunRecord &record = {});
 } // namespace flotsam
 
 #endif
