@@ -27,7 +27,10 @@ namespace flotsam
       "  --dry-run           read and check FILE.prm, set up mesh and\n"
       "                      particles, then stop without writing output\n"
       "  --resume            continue the run from the checkpoint in its output\n"
-      "                      directory (as 'simulation/resume = true')\n";
+      "                      directory (as 'simulation/resume = true')\n"
+      "exit status: 0 done, 1 input error, 2 run failed, 3 internal error,\n"
+      "  4 stopped before the end time (SIGTERM, SIGINT, maximum wall time)\n"
+      "  after writing a checkpoint\n";
 
     // deal.II's parameter exceptions carry a readable message after their
     // banner; keep only that part.
@@ -147,7 +150,8 @@ namespace flotsam
 
     try
       {
-        run_simulation(parameters, dry_run, record);
+        if (!run_simulation(parameters, dry_run, record))
+          return 4;
       }
     catch (const InputError &e)
       {

@@ -6,6 +6,7 @@ namespace flotsam
   using dealii::Patterns::Bool;
   using dealii::Patterns::Double;
   using dealii::Patterns::Integer;
+  using dealii::Patterns::Selection;
 
   void
   SimulationControl::declare_parameters(dealii::ParameterHandler &prm)
@@ -58,12 +59,18 @@ namespace flotsam
     prm.declare_entry("checkpoint wall interval", "0", Double(0.),
                       "Wall time between checkpoints [s]; 0: none on this "
                       "account. Only the latest checkpoint is kept.");
-    prm.declare_entry("resume", "false", Bool(),
+    prm.declare_entry("resume", "false", Selection("false|true|auto"),
                       "Continue the run whose checkpoint is in the output "
                       "directory, up to 'end time': the results of the "
                       "earlier run are kept up to the checkpoint and "
                       "continued. Everything but the times, intervals and "
-                      "output settings must be as in the earlier run [-].");
+                      "output settings must be as in the earlier run. auto: "
+                      "resume if there is a checkpoint, else start [-].");
+    prm.declare_entry("maximum wall time", "0", Double(0.),
+                      "Wall time after which the run writes a checkpoint and "
+                      "stops (exit status 4), to be continued with 'resume'; "
+                      "for queue limits. SIGTERM and SIGINT do the same at "
+                      "the end of the current step. 0: no limit [s].");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -107,7 +114,9 @@ namespace flotsam
     gravity_magnitude      = prm.get_double("gravity");
     checkpoint_interval      = prm.get_double("checkpoint interval");
     checkpoint_interval_wall = prm.get_double("checkpoint wall interval");
-    resume                   = prm.get_bool("resume");
+    resume                   = prm.get("resume") == "true";
+    resume_if_checkpoint     = prm.get("resume") == "auto";
+    maximum_wall_time        = prm.get_double("maximum wall time");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");

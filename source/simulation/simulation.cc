@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -74,13 +75,13 @@ namespace flotsam
       return kept;
     }
 
-    // What a resumed run must agree with; also for the user to read.
     // The layout of a checkpoint's state and attached data; raised whenever
     // it changes, so that a checkpoint of another version is refused with a
     // message instead of failing in the middle of reading it. Checkpoints
     // written before the number existed read as format 0.
     constexpr unsigned int checkpoint_format = 1;
 
+    // What a resumed run must agree with; also for the user to read.
     struct CheckpointSummary
     {
       unsigned int dimension = 0;
@@ -121,6 +122,34 @@ namespace flotsam
         return s;
       }
     };
+
+    // The signal that asked the run to stop (SIGTERM, SIGINT), 0 if none:
+    // the time loop checks it after every step.
+    volatile std::sig_atomic_t stop_signal = 0;
+
+    void
+    request_stop(const int signal)
+    {
+      stop_signal = signal;
+    }
+
+    // SIGTERM and SIGINT stop the run at the end of the step while it
+    // lives, as their default handlers did before and after.
+    struct StopOnSignals
+    {
+      StopOnSignals()
+        : term(std::signal(SIGTERM, request_stop))
+        , interrupt(std::signal(SIGINT, request_stop))
+      {
+        stop_signal = 0;
+      }
+      ~StopOnSignals()
+      {
+        std::signal(SIGTERM, term);
+        std::signal(SIGINT, interrupt);
+      }
+      void (*term)(int), (*interrupt)(int);
+    };
   } // namespace
 
   template <int dim>
@@ -144,6 +173,15 @@ namespace flotsam
   Simulation<dim>::setup()
   {
     TimerOutput::Scope t(timer, "setup");
+    if (prm.control.print_banner)
+      {
+        const std::time_t now = std::time(nullptr);
+        char              date[32];
+        std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+        pcout << "flotsam " << version() << " (commit " << commit() << "), deal.II "
+              << DEAL_II_PACKAGE_VERSION << ", " << Utilities::MPI::n_mpi_processes(comm)
+              << " MPI rank(s), " << date << std::endl;
+      }
     prm.geometry.create_mesh(tria);
     if (prm.control.resume)
       load_checkpoint_mesh();
@@ -192,15 +230,6 @@ namespace flotsam
   void
   Simulation<dim>::print_setup() const
   {
-    if (prm.control.print_banner)
-      {
-        const std::time_t now = std::time(nullptr);
-        char              date[32];
-        std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
-        pcout << "flotsam " << version() << " (commit " << commit() << "), deal.II "
-              << DEAL_II_PACKAGE_VERSION << ", " << Utilities::MPI::n_mpi_processes(comm)
-              << " MPI rank(s), " << date << std::endl;
-      }
     pcout << "flotsam: " << dim << "D bed " << prm.geometry.width << " m x ";
     if (dim == 3)
       pcout << prm.geometry.depth << " m x ";
@@ -778,8 +807,21 @@ namespace flotsam
     const double left = time > time_at_start ? elapsed * (prm.control.end_time - time) /
                                                   (time - time_at_start) :
                                                 0.;
+    const auto duration = [](const double seconds) {
+      const long long   s = std::llround(seconds);
+      std::ostringstream d;
+      if (s >= 3600)
+        d << s / 3600 << " h " << (s % 3600) / 60 << " min";
+      else if (s >= 60)
+        d << s / 60 << " min " << s % 60 << " s";
+      else
+        d << s << " s";
+      return d.str();
+    };
     std::ostringstream line;
-    line << "t = " << std::setprecision(4) << std::fixed << time << " s"
+    line << "t = " << std::setprecision(4) << std::fixed << time << " of "
+         << std::defaultfloat << prm.control.end_time << " s ("
+         << std::llround(100. * time / prm.control.end_time) << " %)"
          << "  step " << step_number << "  dt = " << std::scientific
          << std::setprecision(2) << last_dt << " s";
     if (continuum)
@@ -787,9 +829,8 @@ namespace flotsam
            << last_linear_iterations << " linear its, " << n_rejected_steps
            << " rejected)";
     line << "  DEM steps " << dem->n_steps() << " of " << dem->time_step()
-         << " s  wall " << std::fixed << std::setprecision(1) << elapsed
-         << " s  left ~" << left << " s  (" << Utilities::MPI::n_mpi_processes(comm)
-         << " MPI rank(s))";
+         << " s  wall " << duration(elapsed) << ", left ~" << duration(left) << "  ("
+         << Utilities::MPI::n_mpi_processes(comm) << " MPI rank(s))";
     pcout << line.str() << std::endl;
   }
 
@@ -846,9 +887,29 @@ namespace flotsam
   }
 
   template <int dim>
-  void
+  std::string
+  Simulation<dim>::stop_reason() const
+  {
+    std::string reason;
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      {
+        if (stop_signal == SIGTERM)
+          reason = "SIGTERM";
+        else if (stop_signal == SIGINT)
+          reason = "SIGINT";
+        else if (prm.control.maximum_wall_time > 0. &&
+                 wall_seconds() - wall_start >= prm.control.maximum_wall_time)
+          reason = "the maximum wall time of " +
+                   Utilities::to_string(prm.control.maximum_wall_time) + " s";
+      }
+    return Utilities::MPI::broadcast(comm, reason, 0);
+  }
+
+  template <int dim>
+  bool
   Simulation<dim>::run()
   {
+    const StopOnSignals stop_on_signals;
     prepare_output_directory();
     wall_start = wall_last_progress = wall_last_checkpoint = wall_seconds();
     time_at_start = time;
@@ -880,8 +941,20 @@ namespace flotsam
           write_snapshot();
         write_checkpoint_if_due(false);
         report_progress(false);
+        stopped_by = stop_reason();
+        if (!stopped_by.empty())
+          break;
       }
-    write_checkpoint_if_due(true);
+    if (!stopped_by.empty())
+      {
+        if (time != time_of_last_checkpoint)
+          write_checkpoint();
+        pcout << "flotsam: stopped at t = " << time << " s of " << prm.control.end_time
+              << " s by " << stopped_by << "; resume = true (or auto) continues it"
+              << std::endl;
+      }
+    else
+      write_checkpoint_if_due(true);
 
     if (prm.control.progress_interval_wall > 0.)
       report_progress(true);
@@ -891,12 +964,14 @@ namespace flotsam
       timer.print_summary();
     timer.disable_output();
     print_summary();
+    return stopped_by.empty();
   }
 
   template <int dim>
-  void
+  bool
   run_dimension(const Parameters &parameters, const bool dry_run, const RunRecord &record)
   {
+    bool finished = true;
     // Errors are collective (every rank throws); they leave the simulation
     // only after it is destroyed, so that its timer does not report on a
     // run that never happened.
@@ -909,7 +984,7 @@ namespace flotsam
           if (dry_run)
             simulation.print_cost_estimate();
           else
-            simulation.run();
+            finished = simulation.run();
         }
       catch (...)
         {
@@ -919,15 +994,19 @@ namespace flotsam
     }
     if (failure)
       std::rethrow_exception(failure);
+    return finished;
   }
 
-  void
+  bool
   run_simulation(const Parameters &parameters, const bool dry_run, const RunRecord &record)
   {
-    if (parameters.control.dimension == 2)
-      run_dimension<2>(parameters, dry_run, record);
-    else
-      run_dimension<3>(parameters, dry_run, record);
+    Parameters resolved = parameters;
+    if (resolved.control.resume_if_checkpoint)
+      resolved.control.resume = std::filesystem::exists(
+        checkpoint_to_resume(resolved.control.output_directory) / "summary.txt");
+    if (resolved.control.dimension == 2)
+      return run_dimension<2>(resolved, dry_run, record);
+    return run_dimension<3>(resolved, dry_run, record);
   }
 
   template class Simulation<2>;

@@ -70,29 +70,6 @@ namespace
     std::cout.rdbuf(terminal);
   }
 
-  // Largest |a - b| / max(|a|, |b|) over all values, where either exceeds
-  // 1e-12; infinite if the tables differ in shape or columns.
-  double
-  largest_relative_difference(const std::vector<std::map<std::string, double>> &a,
-                              const std::vector<std::map<std::string, double>> &b)
-  {
-    const double mismatch = std::numeric_limits<double>::infinity();
-    if (a.size() != b.size() || a.empty())
-      return mismatch;
-    double largest = 0.;
-    for (unsigned int r = 0; r < a.size(); ++r)
-      for (const auto &[name, x] : a[r])
-        {
-          const auto y = b[r].find(name);
-          if (y == b[r].end() || std::isnan(x) != std::isnan(y->second))
-            return mismatch;
-          const double scale = std::max(std::abs(x), std::abs(y->second));
-          if (!std::isnan(x) && scale > 1e-12)
-            largest = std::max(largest, std::abs(x - y->second) / scale);
-        }
-    return largest;
-  }
-
   unsigned int
   count(const std::string &file, const std::string &what)
   {
@@ -135,7 +112,7 @@ main(int argc, char **argv)
       test::check_relative(std::string(file) + ": rows, stopped and resumed vs uninterrupted",
                            parts.size(), whole.size(), 0., 6);
       test::check_below(std::string(file) + ": largest relative difference",
-                        largest_relative_difference(whole, parts), 1e-7);
+                        test::largest_relative_difference(whole, parts), 1e-7);
     }
   for (const char *record : {"solution.pvd", "particles.pvd"})
     test::check_relative(std::string(record) + ": snapshot records",

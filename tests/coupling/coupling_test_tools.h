@@ -10,7 +10,10 @@
 
 #include "../continuum/continuum_test_tools.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <functional>
 #include <map>
 #include <memory>
@@ -78,6 +81,29 @@ namespace test
           row[header[k]] = std::stod(fields[k]);
       }
     return rows;
+  }
+
+  // Largest |a - b| / max(|a|, |b|) over all values of two tables of rows,
+  // where either exceeds 1e-12; infinite if they differ in shape or columns.
+  inline double
+  largest_relative_difference(const std::vector<std::map<std::string, double>> &a,
+                              const std::vector<std::map<std::string, double>> &b)
+  {
+    const double mismatch = std::numeric_limits<double>::infinity();
+    if (a.size() != b.size() || a.empty())
+      return mismatch;
+    double largest = 0.;
+    for (unsigned int r = 0; r < a.size(); ++r)
+      for (const auto &[name, x] : a[r])
+        {
+          const auto y = b[r].find(name);
+          if (y == b[r].end() || std::isnan(x) != std::isnan(y->second))
+            return mismatch;
+          const double scale = std::max(std::abs(x), std::abs(y->second));
+          if (!std::isnan(x) && scale > 1e-12)
+            largest = std::max(largest, std::abs(x - y->second) / scale);
+        }
+    return largest;
   }
 
   template <int dim>

@@ -27,6 +27,8 @@ namespace flotsam
     double       checkpoint_interval;
     double       checkpoint_interval_wall;
     bool         resume;
+    bool         resume_if_checkpoint; // resume = auto
+    double       maximum_wall_time;    // [s], 0: none
 
     double       initial_time_step;
     double       minimum_time_step;

@@ -50,7 +50,9 @@ namespace flotsam
     // Mesh, particles and every input check; writes nothing.
     void
     setup();
-    void
+    // False if it stopped before the end time (a signal, the maximum wall
+    // time), after writing a checkpoint.
+    bool
     run();
     void
     suppress_timer_summary();
@@ -69,7 +71,11 @@ namespace flotsam
     prepare_output_directory();
     void
     write_run_record();
-    // The set-up lines: banner, mesh, particles, continuum, closures.
+    // Why the run must stop now (collective; empty: it need not).
+    std::string
+    stop_reason() const;
+    // The set-up lines: mesh, particles, continuum, closures (the banner
+    // comes first in setup()).
     void
     print_setup() const;
     double
@@ -133,10 +139,13 @@ namespace flotsam
     double       time_of_last_checkpoint = -1.;
     // Of a resumed run: the length of the CSV files at the checkpoint [bytes].
     std::uintmax_t timeseries_bytes = 0, step_log_bytes = 0, budget_bytes = 0;
+    std::string    stopped_by; // of a run that stopped before its end time
   };
 
   // Run (or only set up, for --dry-run) in the dimension of the parameters.
-  void
+  // Run (or only set up, for --dry-run); false if the run stopped before its
+  // end time and can be resumed. resume = auto is resolved here.
+  bool
   run_simulation(const Parameters &parameters, bool dry_run, const RunRecord &record = {});
 } // namespace flotsam
 

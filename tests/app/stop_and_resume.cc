@@ -1,0 +1,96 @@
+// Long runs that look after themselves (doc/running.md): a coupled run
+// (the column of app/restart: 10 light and 10 heavy particles falling onto
+// a gently fluidized bed) to 0.06 s is stopped twice and resumed with
+// 'resume = auto', and must end as the uninterrupted run does:
+// - by 'maximum wall time = 1e-9': it stops after its first step;
+// - by SIGTERM, sent 0.5 s of wall time into the run (where it stops depends
+//   on the machine's speed; the result must not).
+// Each stopped run writes a checkpoint and reports that it did not finish
+// (exit status 4 of the application); the resumed one runs to the end.
+// Checked: the stops and the finishes, and every row of timeseries.csv and
+// continuum_steps.csv against the uninterrupted run to 1e-7 relative (as
+// app/restart: round-off differences grow in the particles' motion).
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <flotsam/simulation/simulation.h>
+
+#include "../coupling/coupling_test_tools.h"
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <thread>
+
+namespace
+{
+  bool
+  run(const std::string &directory, const std::string &extra)
+  {
+    dealii::ParameterHandler handler;
+    flotsam::Parameters::declare_parameters(handler);
+    handler.parse_input_from_string(
+      test::gently_fluidized_column + test::light_and_heavy_particles + R"(
+      subsection simulation
+        set output directory     = )" +
+      directory + R"(
+        set end time             = 0.06
+        set overwrite output     = true
+        set output interval      = 0
+        set diagnostics interval = 0.01
+        set progress interval    = 0
+        set timer summary        = false
+        set print run banner     = false
+        )" + extra + R"(
+      end)");
+    flotsam::Parameters prm;
+    prm.parse_parameters(handler);
+    std::ostringstream log;
+    auto *const        terminal = std::cout.rdbuf(log.rdbuf());
+    const bool         finished = flotsam::run_simulation(prm, false);
+    std::cout.rdbuf(terminal);
+    return finished;
+  }
+
+  void
+  compare(const std::string &what, const std::string &directory)
+  {
+    for (const char *file : {"timeseries.csv", "continuum_steps.csv"})
+      test::check_below(what + ", " + file + ": largest relative difference to the "
+                                               "uninterrupted run",
+                        test::largest_relative_difference(
+                          test::read_rows("stop-whole/" + std::string(file)),
+                          test::read_rows(directory + "/" + file)),
+                        1e-7);
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  for (const char *d : {"stop-whole", "stop-wall", "stop-signal"})
+    std::filesystem::remove_all(d);
+  test::check_above("the uninterrupted run finished", run("stop-whole", ""), 1, 1);
+
+  test::check_below("stopped by the maximum wall time: finished",
+                    run("stop-wall", "set maximum wall time = 1e-9"), 0);
+  test::check_above("a checkpoint after the stop",
+                    std::filesystem::exists("stop-wall/checkpoint/summary.txt"), 1, 1);
+  test::check_above("resumed with resume = auto: finished",
+                    run("stop-wall", "set resume = auto"), 1, 1);
+  compare("maximum wall time", "stop-wall");
+
+  std::thread sender([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    std::raise(SIGTERM);
+  });
+  const bool finished = run("stop-signal", "");
+  sender.join();
+  test::check_below("stopped by SIGTERM: finished", finished, 0);
+  test::check_above("resumed with resume = auto: finished",
+                    run("stop-signal", "set resume = auto"), 1, 1);
+  compare("SIGTERM", "stop-signal");
+  return test::exit_code();
+}
