@@ -191,9 +191,6 @@ namespace flotsam::continuum
 
     if (gas.density <= 0.)
       throw InputError("gas/density", "must be > 0");
-    if (gas.viscosity <= 0.)
-      throw InputError("gas/viscosity", "must be > 0 (the gas drag and the gas "
-                                        "momentum equation divide by it)");
     // Beyond Mach 0.3 (about 100 m/s in air) the gas is not incompressible,
     // which the model assumes; fluidized beds run at well below 10 m/s.
     if (inlet_superficial_velocity > 100.)

@@ -173,6 +173,14 @@ namespace flotsam
   Simulation<dim>::setup()
   {
     TimerOutput::Scope t(timer, "setup");
+    // The verification tests of the medium alone run without gas viscosity
+    // (no drag); a bed with gas flow or coupled particles cannot.
+    if (prm.fluid.enabled && prm.fluid.gas.viscosity <= 0. &&
+        (prm.fluid.inlet_superficial_velocity > 0. ||
+         (prm.coupling.enabled && prm.particles.number_per_density > 0)))
+      throw InputError("gas/viscosity",
+                       "must be > 0 with gas flowing in or coupled particles (the "
+                       "drag laws divide by it)");
     if (prm.control.print_banner)
       {
         const std::time_t now = std::time(nullptr);
