@@ -130,6 +130,12 @@ namespace flotsam
         prm.parse_input(filename);
         parameters.parse_parameters(prm);
         parameters.control.resume = parameters.control.resume || resume;
+        if (resume)
+          {
+            prm.enter_subsection("simulation");
+            prm.set("resume", "true");
+            prm.leave_subsection();
+          }
         std::ostringstream used;
         used << "# Every entry of " << filename
              << " with the value this run used, defaults included.\n";

@@ -87,6 +87,8 @@ namespace flotsam
       unsigned int dimension = 0;
       unsigned int coarse_cells = 0;
       unsigned int format = 0;
+      // Of a structured mesh, per coordinate direction (0: not recorded).
+      std::array<unsigned int, 3> cells{{0, 0, 0}};
 
       void
       write(const std::filesystem::path &file, const double time,
@@ -96,6 +98,9 @@ namespace flotsam
         std::ofstream out(file);
         out << std::setprecision(17) << "format " << checkpoint_format << "\n"
             << "dimension " << dimension << "\n"
+            << "cells_x " << cells[0] << "\n"
+            << "cells_y " << cells[1] << "\n"
+            << "cells_z " << cells[2] << "\n"
             << "coarse_cells " << coarse_cells << "\n"
             << "time " << time << "\n"
             << "step " << step << "\n"
@@ -118,6 +123,9 @@ namespace flotsam
               s.coarse_cells = value;
             else if (key == "format")
               s.format = value;
+            else if (key.rfind("cells_", 0) == 0 && key.size() == 7 && key[6] >= 'x' &&
+                     key[6] <= 'z')
+              s.cells[key[6] - 'x'] = value;
           }
         return s;
       }
@@ -300,39 +308,53 @@ namespace flotsam
   void
   Simulation<dim>::print_cost_estimate()
   {
-    namespace fs = std::filesystem;
-    const bool  root   = Utilities::MPI::this_mpi_process(comm) == 0;
-    std::string folder = root ? (fs::temp_directory_path() /
-                                 ("flotsam-dry-run-" + std::to_string(::getpid())))
-                                  .string() :
-                                std::string();
-    folder = Utilities::MPI::broadcast(comm, folder, 0);
-    if (root)
-      fs::create_directories(folder);
-    MPI_Barrier(comm);
-    auto kept = std::move(snapshots);
-    snapshots = std::make_unique<io::SnapshotWriter<dim>>(folder, prm.particles.slab_thickness);
-    write_snapshot();
-    --n_snapshots;
-    snapshots.reset();
-    snapshots = std::move(kept);
-    MPI_Barrier(comm);
-    double bytes = 0.;
-    if (root)
-      {
-        for (const auto &f : fs::recursive_directory_iterator(folder))
-          if (f.is_regular_file())
-            bytes += f.file_size();
-        fs::remove_all(folder);
-      }
-    bytes = Utilities::MPI::broadcast(comm, bytes, 0);
-
+    namespace fs      = std::filesystem;
+    const bool   root = Utilities::MPI::this_mpi_process(comm) == 0;
     const double left = prm.control.end_time - time;
     const double n_snapshots_left =
       prm.control.output_interval > 0. ?
         std::floor(left / prm.control.output_interval * (1. + 1e-12)) +
           (prm.control.resume ? 0. : 1.) :
         0.;
+    // The scratch folder sits beside the output directory, on the file
+    // system the run will write to (seen by every rank).
+    double bytes = 0.;
+    if (n_snapshots_left > 0.)
+      {
+        const fs::path folder =
+          fs::path(prm.control.output_directory).lexically_normal().string() +
+          ".dry-run-" + std::to_string(Utilities::MPI::broadcast(comm, ::getpid(), 0));
+        std::string failure;
+        if (root)
+          try
+            {
+              fs::remove_all(folder);
+              fs::create_directories(folder);
+            }
+          catch (const std::exception &e)
+            {
+              failure = e.what();
+            }
+        failure = Utilities::MPI::broadcast(comm, failure, 0);
+        if (!failure.empty())
+          throw RunError("--dry-run could not write a test snapshot: " + failure);
+        auto kept = std::move(snapshots);
+        snapshots =
+          std::make_unique<io::SnapshotWriter<dim>>(folder.string(), prm.particles.slab_thickness);
+        write_snapshot();
+        --n_snapshots;
+        snapshots = std::move(kept);
+        MPI_Barrier(comm);
+        if (root)
+          {
+            for (const auto &f : fs::recursive_directory_iterator(folder))
+              if (f.is_regular_file())
+                bytes += f.file_size();
+            fs::remove_all(folder);
+          }
+        bytes = Utilities::MPI::broadcast(comm, bytes, 0);
+      }
+
     const auto count = [](const double x) { return static_cast<unsigned long long>(x); };
     std::ostringstream line;
     line << std::setprecision(3) << "flotsam: dry run: " << count(n_snapshots_left)
@@ -721,7 +743,11 @@ namespace flotsam
         if (written)
           {
             // Written last: it marks the new checkpoint complete.
-            CheckpointSummary{dim, tria.n_cells(0)}.write(
+            CheckpointSummary{dim, tria.n_cells(0), checkpoint_format,
+                              prm.geometry.mesh_file.empty() ?
+                                prm.geometry.cells :
+                                std::array<unsigned int, 3>{{0, 0, 0}}}
+              .write(
               fresh / "summary.txt", time, step_number, n_particles,
               Utilities::MPI::n_mpi_processes(comm));
             fs::remove_all(kept);
@@ -777,6 +803,15 @@ namespace flotsam
                          std::to_string(saved.coarse_cells) +
                          " coarse cells; this input makes a " + std::to_string(dim) +
                          "D one of " + std::to_string(tria.n_cells(0)));
+    const bool recorded = saved.cells[0] > 0 && prm.geometry.mesh_file.empty();
+    if (recorded && saved.cells != prm.geometry.cells)
+      throw InputError("geometry/cells",
+                       "the checkpoint in '" + dir.string() + "' is of a mesh of " +
+                         std::to_string(saved.cells[0]) + " x " +
+                         std::to_string(saved.cells[dim == 3 ? 2 : 1]) +
+                         (dim == 3 ? " x " + std::to_string(saved.cells[1]) : "") +
+                         " cells (width, height" + (dim == 3 ? ", depth" : "") +
+                         "); this input makes another");
     tria.load((dir / "mesh").string());
   }
 
@@ -898,19 +933,21 @@ namespace flotsam
   std::string
   Simulation<dim>::stop_reason() const
   {
+    // A signal may reach one rank only; the wall time is rank 0's.
+    const int   signal = Utilities::MPI::max(static_cast<int>(stop_signal), comm);
     std::string reason;
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
-      {
-        if (stop_signal == SIGTERM)
-          reason = "SIGTERM";
-        else if (stop_signal == SIGINT)
-          reason = "SIGINT";
-        else if (prm.control.maximum_wall_time > 0. &&
-                 wall_seconds() - wall_start >= prm.control.maximum_wall_time)
-          reason = "the maximum wall time of " +
-                   Utilities::to_string(prm.control.maximum_wall_time) + " s";
-      }
-    return Utilities::MPI::broadcast(comm, reason, 0);
+    if (signal == SIGTERM)
+      reason = "SIGTERM";
+    else if (signal == SIGINT)
+      reason = "SIGINT";
+    else if (Utilities::MPI::broadcast(comm,
+                                       prm.control.maximum_wall_time > 0. &&
+                                         wall_seconds() - wall_start >=
+                                           prm.control.maximum_wall_time,
+                                       0))
+      reason = "the maximum wall time of " +
+               Utilities::to_string(prm.control.maximum_wall_time) + " s";
+    return reason;
   }
 
   template <int dim>
@@ -949,7 +986,10 @@ namespace flotsam
           write_snapshot();
         write_checkpoint_if_due(false);
         report_progress(false);
-        stopped_by = stop_reason();
+        // Not after the last step: a checkpoint at the end time could not
+        // be resumed.
+        if (time < prm.control.end_time * (1. - 1e-12))
+          stopped_by = stop_reason();
         if (!stopped_by.empty())
           break;
       }
@@ -1010,8 +1050,11 @@ namespace flotsam
   {
     Parameters resolved = parameters;
     if (resolved.control.resume_if_checkpoint)
-      resolved.control.resume = std::filesystem::exists(
-        checkpoint_to_resume(resolved.control.output_directory) / "summary.txt");
+      resolved.control.resume = Utilities::MPI::broadcast(
+        MPI_COMM_WORLD,
+        std::filesystem::exists(checkpoint_to_resume(resolved.control.output_directory) /
+                                "summary.txt"),
+        0);
     if (resolved.control.dimension == 2)
       return run_dimension<2>(resolved, dry_run, record);
     return run_dimension<3>(resolved, dry_run, record);

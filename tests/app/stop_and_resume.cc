@@ -3,10 +3,11 @@
 // a gently fluidized bed) to 0.06 s is stopped twice and resumed with
 // 'resume = auto', and must end as the uninterrupted run does:
 // - by 'maximum wall time = 1e-9': it stops after its first step;
-// - by SIGTERM, sent 0.5 s of wall time into the run (where it stops depends
-//   on the machine's speed; the result must not).
+// - by SIGTERM, sent every 10 ms (where it stops depends on the machine's
+//   speed; the result must not).
 // Each stopped run writes a checkpoint and reports that it did not finish
-// (exit status 4 of the application); the resumed one runs to the end.
+// (run_simulation returns false; the application exits with status 4);
+// the resumed one runs to the end.
 // Checked: the stops and the finishes, and every row of timeseries.csv and
 // continuum_steps.csv against the uninterrupted run to 1e-7 relative (as
 // app/restart: round-off differences grow in the particles' motion).
@@ -18,6 +19,7 @@
 
 #include "../coupling/coupling_test_tools.h"
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -82,11 +84,20 @@ main(int argc, char **argv)
                     run("stop-wall", "set resume = auto"), 1, 1);
   compare("maximum wall time", "stop-wall");
 
-  std::thread sender([] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    std::raise(SIGTERM);
+  // SIGTERM every 10 ms while the run lives: ignored before its handler is
+  // installed and after it is restored, so the run stops early in its
+  // time loop, wherever that is on this machine.
+  std::signal(SIGTERM, SIG_IGN);
+  std::atomic<bool> running{true};
+  std::thread       sender([&running] {
+    while (running)
+      {
+        std::raise(SIGTERM);
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
   });
   const bool finished = run("stop-signal", "");
+  running = false;
   sender.join();
   test::check_below("stopped by SIGTERM: finished", finished, 0);
   test::check_above("resumed with resume = auto: finished",
