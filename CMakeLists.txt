@@ -9,6 +9,7 @@ project(flotsam VERSION 0.1.0 LANGUAGES CXX)
 file(GLOB_RECURSE FLOTSAM_LIBRARY_SOURCES
   ${CMAKE_SOURCE_DIR}/source/core/*.cc
   ${CMAKE_SOURCE_DIR}/source/dem/*.cc
+  ${CMAKE_SOURCE_DIR}/source/linear_algebra/*.cc
   ${CMAKE_SOURCE_DIR}/source/continuum/*.cc
   ${CMAKE_SOURCE_DIR}/source/coupling/*.cc
   ${CMAKE_SOURCE_DIR}/source/io/*.cc

@@ -175,7 +175,8 @@ namespace flotsam::continuum
                     }
                 }
           internal::add_graph_viscosity(cell_matrix);
-          constraints_s.distribute_local_to_global(cell_matrix, dofs_s, matrix_t);
+          if (!scatter_t.add(cell->active_cell_index(), cell_matrix, matrix_t))
+            constraints_s.distribute_local_to_global(cell_matrix, dofs_s, matrix_t);
           for (unsigned int i = 0; i < n_s; ++i)
             {
               diagonal_sum[lid[i]] += l_diag[i];

@@ -157,11 +157,15 @@ namespace flotsam::continuum
       for (unsigned int c = 0; c < n_velocity_components; ++c)
         node_velocity_lids[k][c] = relevant_v.index_within_set(node_velocity_dofs[k][c]);
     cell_scalar_lids.assign(tria.n_active_cells(), {});
+    cell_diameter.assign(tria.n_active_cells(), 0.);
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
-        for (const unsigned int v : cell->vertex_indices())
-          cell_scalar_lids[cell->active_cell_index()][v] =
-            relevant_s.index_within_set(cell->vertex_dof_index(v, 0));
+        {
+          for (const unsigned int v : cell->vertex_indices())
+            cell_scalar_lids[cell->active_cell_index()][v] =
+              relevant_s.index_within_set(cell->vertex_dof_index(v, 0));
+          cell_diameter[cell->active_cell_index()] = cell->diameter();
+        }
 
     constraints_s.clear();
     constraints_s.reinit(relevant_s);
@@ -201,6 +205,11 @@ namespace flotsam::continuum
     reinit_matrix(matrix_e, dof_scalar, constraints_s, owned_s, relevant_s, comm);
     if (prm.granular_temperature_model == GranularTemperatureModel::pde)
       reinit_matrix(matrix_t, dof_scalar, constraints_s, owned_s, relevant_s, comm);
+    scatter_v.initialize(matrix_v, dof_velocity, constraints_v);
+    scatter_p.initialize(matrix_p, dof_scalar, constraints_p);
+    scatter_e.initialize(matrix_e, dof_scalar, constraints_s);
+    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+      scatter_t.initialize(matrix_t, dof_scalar, constraints_s);
   }
 
   template <int dim>

@@ -139,6 +139,9 @@ namespace flotsam::continuum
     const bool   granular_temperature_pde =
       prm.granular_temperature_model == GranularTemperatureModel::pde;
     const bool johnson_jackson = prm.wall_model == MediumWallModel::johnson_jackson;
+    const QGauss<dim - 1> face_quad(2);
+    FEFaceValues<dim>     wall_face_values(mapping, fe_scalar, face_quad,
+                                       update_values | update_JxW_values);
 
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -289,11 +292,13 @@ namespace flotsam::continuum
                              f_l[k_v] * l_vol[v];
             }
           if (johnson_jackson && cell->at_boundary())
-            add_johnson_jackson_friction(cell, local_dof, cell_matrix);
+            add_johnson_jackson_friction(cell, local_dof, wall_face_values, cell_matrix);
           if (cell->at_boundary())
             keep_constrained_rows(cell, dofs_v, cell_matrix, cell_rhs);
-          constraints_v.distribute_local_to_global(cell_matrix, cell_rhs, dofs_v,
-                                                   matrix_v, rhs);
+          if (!scatter_v.add(cell->active_cell_index(), cell_matrix, cell_rhs,
+                             matrix_v, rhs))
+            constraints_v.distribute_local_to_global(cell_matrix, cell_rhs, dofs_v,
+                                                     matrix_v, rhs);
           for (unsigned int v = 0; v < n_s; ++v)
             {
               sum_vol[lid[v]] += l_vol[v];
@@ -359,10 +364,10 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::add_johnson_jackson_friction(
     const typename DoFHandler<dim>::active_cell_iterator &cell,
     const std::vector<std::array<unsigned int, 2 * dim>> &local_dof,
+    FEFaceValues<dim>                                    &ffv,
     FullMatrix<double>                                   &cell_matrix) const
   {
-    const QGauss<dim - 1> face_quad(2);
-    FEFaceValues<dim> ffv(mapping, fe_scalar, face_quad, update_values | update_JxW_values);
+    const auto         &face_quad = ffv.get_quadrature();
     std::vector<double> e_q(face_quad.size()), th_q(face_quad.size());
     for (const unsigned int f : cell->face_indices())
       if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == boundary_id::wall)
@@ -678,7 +683,8 @@ namespace flotsam::continuum
                   cell_matrix(i, j) += K * (fv_s.shape_grad(i, q) * fv_s.shape_grad(j, q)) *
                                        fv_s.JxW(q);
             }
-          constraints_p.distribute_local_to_global(cell_matrix, dofs_s, matrix_p);
+          if (!scatter_p.add(cell->active_cell_index(), cell_matrix, matrix_p))
+            constraints_p.distribute_local_to_global(cell_matrix, dofs_s, matrix_p);
         }
     matrix_p.compress(VectorOperation::add);
     TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
@@ -950,7 +956,8 @@ namespace flotsam::continuum
           compaction  = 0.;
           cell_rhs    = 0.;
           const double stiffness_cap =
-            compaction_stiffness_cap * cell->diameter() * cell->diameter() / dt;
+            compaction_stiffness_cap * cell_diameter[cell->active_cell_index()] *
+            cell_diameter[cell->active_cell_index()] / dt;
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
           for (unsigned int j = 0; j < n_s; ++j)
             {
@@ -993,7 +1000,8 @@ namespace flotsam::continuum
           compaction.vmult_add(cell_rhs, eps_local);
           // (constraints_s has no inhomogeneities: the matrix and the right
           // side can be condensed apart)
-          constraints_s.distribute_local_to_global(cell_matrix, dofs_s, matrix_e);
+          if (!scatter_e.add(cell->active_cell_index(), cell_matrix, matrix_e))
+            constraints_s.distribute_local_to_global(cell_matrix, dofs_s, matrix_e);
           for (unsigned int i = 0; i < n_s; ++i)
             rhs_sum[lid[i]] += cell_rhs(i);
         }
@@ -1004,14 +1012,20 @@ namespace flotsam::continuum
     // positive entry and break the M-matrix property.
     // (Constrained rows get a positive diagonal too; their value is
     // overwritten by the constraint afterwards.)
+    Epetra_Vector diagonal(matrix_e.trilinos_matrix().RowMap());
+    matrix_e.trilinos_matrix().ExtractDiagonalCopy(diagonal);
+    unsigned int k = 0;
     for (const auto i : owned_s)
       {
         const double m_i = lumped_volume(i) / dt;
-        matrix_e.add(i, i, m_i);
+        diagonal[k++] += m_i;
         if (!constraints_s.is_constrained(i))
           rhs(i) += m_i * eps_m_old(i);
       }
-    matrix_e.compress(VectorOperation::add);
+    // deal.II 9.4 gives only const access to the Epetra matrix; adding
+    // entry by entry through SparseMatrix::add searched the map each time.
+    const_cast<Epetra_CrsMatrix &>(matrix_e.trilinos_matrix())
+      .ReplaceDiagonalValues(diagonal);
     rhs.compress(VectorOperation::add);
 
     TrilinosWrappers::PreconditionILU ilu;

@@ -23,6 +23,7 @@
 #include <flotsam/continuum/phase_fractions.h>
 #include <flotsam/continuum/two_fluid_parameters.h>
 #include <flotsam/core/bed_geometry.h>
+#include <flotsam/linear_algebra/cell_matrix_scatter.h>
 
 #include <array>
 #include <memory>
@@ -47,6 +48,12 @@ namespace dealii
 } // namespace dealii
 
 class Epetra_Vector;
+
+namespace dealii
+{
+  template <int dim, int spacedim>
+  class FEFaceValues;
+} // namespace dealii
 
 namespace flotsam::continuum
 {
@@ -320,6 +327,7 @@ namespace flotsam::continuum
     add_johnson_jackson_friction(
       const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
       const std::vector<std::array<unsigned int, 2 * dim>>         &local_dof,
+      dealii::FEFaceValues<dim, dim>                               &face_values,
       dealii::FullMatrix<double>                                   &cell_matrix) const;
     PhaseFractions
     phase_fractions(const double eps_m, const double eps_p) const
@@ -417,6 +425,8 @@ namespace flotsam::continuum
     // temporary per access (local_values()).
     std::vector<std::array<unsigned int, 2 * dim>>     node_velocity_lids;
     std::vector<std::array<unsigned int, (1u << dim)>> cell_scalar_lids;
+    // Per active cell, for the compaction cap of the eps_m transport.
+    std::vector<double> cell_diameter;
     // The local storage of a ghosted vector, in the order of relevant_s
     // (scalars) or relevant_v (velocities).
     static const double *
@@ -440,6 +450,7 @@ namespace flotsam::continuum
     std::vector<ConstrainedRows> constrained_rows;
 
     dealii::TrilinosWrappers::SparseMatrix matrix_v, matrix_p, matrix_e, matrix_t;
+    linear_algebra::CellMatrixScatter scatter_v, scatter_p, scatter_e, scatter_t;
     dealii::TrilinosWrappers::PreconditionILU momentum_preconditioner;
     dealii::TrilinosWrappers::PreconditionAMG pressure_preconditioner;
     Vector                                    momentum_rhs_fixed; // owned
