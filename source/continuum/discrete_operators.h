@@ -109,8 +109,9 @@ namespace flotsam::continuum::internal
     std::vector<double>     values;
   };
 
+  template <typename MatrixType = dealii::TrilinosWrappers::SparseMatrix>
   inline unsigned int
-  solve_gmres(const dealii::TrilinosWrappers::SparseMatrix     &matrix,
+  solve_gmres(const MatrixType                                 &matrix,
               dealii::TrilinosWrappers::MPI::Vector            &x,
               const dealii::TrilinosWrappers::MPI::Vector      &b,
               const dealii::TrilinosWrappers::PreconditionBase &preconditioner,
@@ -130,6 +131,54 @@ namespace flotsam::continuum::internal
     solver.solve(matrix, x, b, preconditioner);
     return control.last_step();
   }
+
+  // base + sum_a G_a^T diag(lambda_a) G_a diag(p): the transport and mass
+  // matrix plus the compaction operator as the momentum equation and the
+  // transport actually compose it (doc/theory/numerics.md).
+  struct CompactionNewtonOperator
+  {
+    using Vector = dealii::TrilinosWrappers::MPI::Vector;
+    CompactionNewtonOperator(
+      const dealii::TrilinosWrappers::SparseMatrix              &base,
+      const std::vector<dealii::TrilinosWrappers::SparseMatrix> &gradient,
+      const Vector                                              &stiffness,
+      const std::vector<Vector>                                 &mobility)
+      : base(base)
+      , gradient(gradient)
+      , stiffness(stiffness)
+      , mobility(mobility)
+    {}
+
+    const dealii::TrilinosWrappers::SparseMatrix              &base;
+    const std::vector<dealii::TrilinosWrappers::SparseMatrix> &gradient;
+    const Vector                                              &stiffness;
+    const std::vector<Vector>                                 &mobility;
+
+    void
+    vmult(Vector &dst, const Vector &src) const
+    {
+      base.vmult(dst, src);
+      add_compaction(dst, src);
+    }
+
+    void
+    add_compaction(Vector &dst, const Vector &src) const
+    {
+      scaled.reinit(src, /*omit_zeroing_entries=*/true);
+      scaled = src;
+      scaled.scale(stiffness);
+      for (unsigned int a = 0; a < gradient.size(); ++a)
+        {
+          flux.reinit(mobility[a], true);
+          gradient[a].vmult(flux, scaled);
+          flux.scale(mobility[a]);
+          gradient[a].Tvmult_add(dst, flux);
+        }
+    }
+
+  private:
+    mutable Vector scaled, flux;
+  };
 
   // Interpolation of nodal values x (vertex order, Q1) at quadrature point q.
   template <int dim, std::size_t n>

@@ -208,6 +208,12 @@ namespace flotsam::continuum
     scatter_v.initialize(matrix_v, dof_velocity, constraints_v);
     scatter_p.initialize(matrix_p, dof_scalar, constraints_p);
     scatter_e.initialize(matrix_e, dof_scalar, constraints_s);
+    reinit_matrix(matrix_e_preconditioner, dof_scalar, constraints_s, owned_s, relevant_s, comm);
+    scatter_e_preconditioner.initialize(matrix_e_preconditioner, dof_scalar, constraints_s);
+    scalar_gradient.resize(dim);
+    for (auto &g : scalar_gradient)
+      reinit_matrix(g, dof_scalar, constraints_s, owned_s, relevant_s, comm);
+    assemble_scalar_gradient();
     if (prm.granular_temperature_model == GranularTemperatureModel::pde)
       scatter_t.initialize(matrix_t, dof_scalar, constraints_s);
   }

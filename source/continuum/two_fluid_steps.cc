@@ -33,6 +33,7 @@ namespace flotsam::continuum
   using internal::add_graph_viscosity;
   using internal::gradient_at;
   using internal::kinetic_theory_dilute_limit;
+  using internal::CompactionNewtonOperator;
   using internal::LocalSum;
   using internal::solve_gmres;
   using internal::value_at;
@@ -918,26 +919,37 @@ namespace flotsam::continuum
     // Implicit low-order transport, with the frictional pressure implicit
     // in Newton form (MFIX's solids volume fraction correction, in FE
     // form): the medium velocity of the new iterate is taken as
-    //   u_m - grad Pi(dP*/d eps (eps^{k+1} - eps^k)) / a_mm,
-    // with a_mm the lumped medium diagonal. The increment vanishes at
-    // convergence, so capping its stiffness only changes the path, not the
-    // result. Convection is upwinded (graph viscosity): the matrix is a
-    // Z-matrix with column sums m_i/dt. No medium crosses the boundary (the
-    // outlet included: the freeboard of doc/cases.md is tall enough that
-    // none should reach it), so the medium mass is conserved to the solver
-    // tolerance.
+    //   u_m - G(dP*/d eps (eps^{k+1} - eps^k)) / a_mm,
+    // with G the lumped nodal gradient and a_mm the lumped medium diagonal,
+    // i.e. the response the next momentum solve will give; the transport's
+    // flux divergence of that increment makes the operator
+    // sum_a G_a^T diag(eps_m / (a_mm m)) G_a diag(dP*/d eps)
+    // (CompactionNewtonOperator; doc/theory/two_fluid.md). A compact
+    // Laplacian in its place overstates the response to a bump at one node
+    // 5.3-fold in 2D, and the outer iterations then crept at 0.75 per
+    // iteration wherever the medium was packed; it serves as the
+    // preconditioner, scaled to the consistent operator's diagonal. The
+    // increment vanishes at convergence, so the stiffness cap and the
+    // preconditioner only change the path, not the result. Convection is
+    // upwinded (graph viscosity): that matrix is a Z-matrix with column
+    // sums m_i/dt. No medium crosses the boundary (the outlet included:
+    // the freeboard of doc/cases.md is tall enough that none should reach
+    // it), and the compaction operator's column sums vanish, so the medium
+    // mass is conserved to the solver tolerance.
     matrix_e = 0.;
+    matrix_e_preconditioner = 0.;
+    // The consistent operator's diagonal over the compact one's on uniform
+    // Q1 cells (1/4 in 1D, 3/16 in 2D, 9/64 in 3D).
+    const double compact_compaction_share = 0.25 * std::pow(0.75, dim - 1);
     Vector rhs(owned_s, comm);
-    LocalSum rhs_sum(relevant_s);
     const QGauss<dim>     quad(2);
     FEValues<dim>         fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
     const unsigned int n_s = fe_scalar.n_dofs_per_cell(), n_q = quad.size();
     FullMatrix<double>     cell_matrix(n_s, n_s);
-    dealii::Vector<double> cell_rhs(n_s);
     std::vector<types::global_dof_index> dofs_s(n_s);
     FullMatrix<double>     compaction(n_s, n_s);
-    dealii::Vector<double> stiffness(n_s), eps_local(n_s);
+    dealii::Vector<double> stiffness(n_s);
     std::vector<Tensor<1, dim>> u_node(n_s);
     std::vector<double> e_q(n_q);
     std::array<double, 1u << dim> e_v;
@@ -954,7 +966,6 @@ namespace flotsam::continuum
           cell->get_dof_indices(dofs_s);
           cell_matrix = 0.;
           compaction  = 0.;
-          cell_rhs    = 0.;
           const double stiffness_cap =
             compaction_stiffness_cap * cell_diameter[cell->active_cell_index()] *
             cell_diameter[cell->active_cell_index()] / dt;
@@ -967,7 +978,6 @@ namespace flotsam::continuum
                                                          eps_g_star) /
                   a_mm_l[k],
                 stiffness_cap);
-              eps_local[j] = e_l[k];
               e_v[j]       = e_l[k];
               const auto &vl = node_velocity_lids[k];
               for (unsigned int a = 0; a < dim; ++a)
@@ -996,17 +1006,18 @@ namespace flotsam::continuum
             }
           add_graph_viscosity(cell_matrix);
           add_graph_viscosity(compaction);
-          cell_matrix.add(1., compaction);
-          compaction.vmult_add(cell_rhs, eps_local);
           // (constraints_s has no inhomogeneities: the matrix and the right
           // side can be condensed apart)
           if (!scatter_e.add(cell->active_cell_index(), cell_matrix, matrix_e))
             constraints_s.distribute_local_to_global(cell_matrix, dofs_s, matrix_e);
-          for (unsigned int i = 0; i < n_s; ++i)
-            rhs_sum[lid[i]] += cell_rhs(i);
+          cell_matrix.add(compact_compaction_share, compaction);
+          if (!scatter_e_preconditioner.add(cell->active_cell_index(), cell_matrix,
+                                            matrix_e_preconditioner))
+            constraints_s.distribute_local_to_global(cell_matrix, dofs_s,
+                                                     matrix_e_preconditioner);
         }
     matrix_e.compress(VectorOperation::add);
-    rhs_sum.add_to(rhs, constraints_s);
+    matrix_e_preconditioner.compress(VectorOperation::add);
     // The lumped mass goes in after the hanging-node condensation: condensed
     // per cell it would couple the two parents of a hanging node with a
     // positive entry and break the M-matrix property.
@@ -1026,19 +1037,83 @@ namespace flotsam::continuum
     // entry by entry through SparseMatrix::add searched the map each time.
     const_cast<Epetra_CrsMatrix &>(matrix_e.trilinos_matrix())
       .ReplaceDiagonalValues(diagonal);
+    matrix_e_preconditioner.trilinos_matrix().ExtractDiagonalCopy(diagonal);
+    k = 0;
+    for (const auto i : owned_s)
+      diagonal[k++] += lumped_volume(i) / dt;
+    const_cast<Epetra_CrsMatrix &>(matrix_e_preconditioner.trilinos_matrix())
+      .ReplaceDiagonalValues(diagonal);
     rhs.compress(VectorOperation::add);
 
+    // Compaction stiffness dP*/d eps per node and mobility eps_m/(a_mm m)
+    // per node and direction, zero where the medium velocity is prescribed.
+    Vector              node_stiffness(owned_s, comm);
+    std::vector<Vector> mobility(dim, Vector(owned_s, comm));
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          const double volume = lumped_volume(i);
+          const double a_mm   = medium_diagonal(i);
+          const double h      = std::pow(volume, 1. / dim);
+          node_stiffness(i) =
+            std::min(closures::frictional_pressure_derivative(
+                       1. - eps_m(i) - sources.eps_p(i), eps_g_star),
+                     compaction_stiffness_cap * a_mm * h * h / dt);
+          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+          for (unsigned int a = 0; a < dim; ++a)
+            if (!constraints_v.is_constrained(vd[dim + a]))
+              mobility[a](i) = std::max(double(eps_m(i)), 0.) / (a_mm * volume);
+        }
+    const CompactionNewtonOperator newton_matrix{matrix_e, scalar_gradient,
+                                                 node_stiffness, mobility};
+    {
+      Vector eps_now(owned_s, comm);
+      eps_now = eps_m;
+      newton_matrix.add_compaction(rhs, eps_now);
+    }
+
     TrilinosWrappers::PreconditionILU ilu;
-    ilu.initialize(matrix_e);
+    ilu.initialize(matrix_e_preconditioner);
     Vector solution(owned_s, comm);
     solution = eps_m;
     // The mass error of the step is the sum of the residual: solve tightly.
     const unsigned int its =
-      solve_gmres(matrix_e, solution, rhs, ilu, std::min(prm.linear_tolerance, 1e-13));
+      solve_gmres(newton_matrix, solution, rhs, ilu, std::min(prm.linear_tolerance, 1e-13));
     clipped_mass_fraction = std::max(clipped_mass_fraction, clip_and_rescale(solution));
     constraints_s.distribute(solution);
     eps_m = solution;
     return its;
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::assemble_scalar_gradient()
+  {
+    const QGauss<dim>  quad(2);
+    FEValues<dim>      fv_s(mapping, fe_scalar, quad,
+                       update_values | update_gradients | update_JxW_values);
+    const unsigned int n_s = fe_scalar.n_dofs_per_cell();
+    FullMatrix<double> cell_matrix(n_s, n_s);
+    std::vector<types::global_dof_index> dofs_s(n_s);
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fv_s.reinit(cell);
+          cell->get_dof_indices(dofs_s);
+          for (unsigned int a = 0; a < dim; ++a)
+            {
+              cell_matrix = 0.;
+              for (unsigned int q = 0; q < quad.size(); ++q)
+                for (unsigned int i = 0; i < n_s; ++i)
+                  for (unsigned int j = 0; j < n_s; ++j)
+                    cell_matrix(i, j) += fv_s.shape_value(i, q) *
+                                         fv_s.shape_grad(j, q)[a] * fv_s.JxW(q);
+              constraints_s.distribute_local_to_global(cell_matrix, dofs_s,
+                                                       scalar_gradient[a]);
+            }
+        }
+    for (auto &g : scalar_gradient)
+      g.compress(VectorOperation::add);
   }
 
   template <int dim>

@@ -372,6 +372,8 @@ namespace flotsam::continuum
     nodal_gradient(const Vector &f) const;
     unsigned int
     transport_medium_fraction(double dt);
+    void
+    assemble_scalar_gradient();
     double
     clip_and_rescale(Vector &eps) const;
     // The granular energy equation (M7), positive by construction
@@ -451,6 +453,13 @@ namespace flotsam::continuum
 
     dealii::TrilinosWrappers::SparseMatrix matrix_v, matrix_p, matrix_e, matrix_t;
     linear_algebra::CellMatrixScatter scatter_v, scatter_p, scatter_e, scatter_t;
+    // The eps_m solve: matrix_e is transport and mass; its preconditioner
+    // adds a compact approximation of the compaction operator, which itself
+    // is applied through the gradient matrices int phi_i d_a phi_j of the
+    // scalar nodes (per mesh).
+    dealii::TrilinosWrappers::SparseMatrix matrix_e_preconditioner;
+    linear_algebra::CellMatrixScatter      scatter_e_preconditioner;
+    std::vector<dealii::TrilinosWrappers::SparseMatrix> scalar_gradient;
     dealii::TrilinosWrappers::PreconditionILU momentum_preconditioner;
     dealii::TrilinosWrappers::PreconditionAMG pressure_preconditioner;
     Vector                                    momentum_rhs_fixed; // owned
