@@ -491,7 +491,12 @@ namespace flotsam
     // constraint's coefficients scale with it) is far off; one such landing
     // put a 44 % dip into a pressure-drop time series.
     // (The DEM lands its own sub-steps, so DEM-only runs keep plain landing.)
+    // An event one step of the largest size ahead is reached in one step
+    // although the time, a sum of steps, misses it by round-off: testing
+    // gap <= dt split 16 % of the steps of a bed at the step limit in two.
     const double gap = next_event - time;
+    if (continuum && gap <= dt * (1. + 1e-9))
+      return gap;
     if (gap <= dt || !continuum)
       return std::min(gap, dt);
     return gap < 2. * dt ? 0.5 * gap : dt;
