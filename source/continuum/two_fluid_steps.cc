@@ -1064,6 +1064,9 @@ namespace flotsam::continuum
             if (!constraints_v.is_constrained(vd[dim + a]))
               mobility[a](i) = std::max(double(eps_m(i)), 0.) / (a_mm * volume);
         }
+    node_stiffness.compress(VectorOperation::insert);
+    for (auto &m : mobility)
+      m.compress(VectorOperation::insert);
     const CompactionNewtonOperator newton_matrix{matrix_e, scalar_gradient,
                                                  node_stiffness, mobility};
     {
