@@ -134,7 +134,7 @@ namespace flotsam::continuum::internal
 
   // base + sum_a G_a^T diag(lambda_a) G_a diag(p): the transport and mass
   // matrix plus the compaction operator as the momentum equation and the
-  // transport actually compose it (doc/theory/numerics.md).
+  // transport actually compose it (doc/theory/two_fluid.md, (TF1)).
   struct CompactionNewtonOperator
   {
     using Vector = dealii::TrilinosWrappers::MPI::Vector;
