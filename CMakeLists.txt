@@ -15,7 +15,8 @@ file(GLOB_RECURSE FLOTSAM_LIBRARY_SOURCES
   ${CMAKE_SOURCE_DIR}/source/io/*.cc
   ${CMAKE_SOURCE_DIR}/source/diagnostics/*.cc
   ${CMAKE_SOURCE_DIR}/source/simulation/*.cc
-  ${CMAKE_SOURCE_DIR}/source/app/application.cc)
+  ${CMAKE_SOURCE_DIR}/source/app/application.cc
+  ${CMAKE_SOURCE_DIR}/source/app/separation_of_run.cc)
 
 # The version and commit for the run banner, refreshed at every build.
 set(FLOTSAM_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version.cc)

@@ -3,6 +3,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <flotsam/app/application.h>
+#include <flotsam/app/separation_of_run.h>
 #include <flotsam/core/input_error.h>
 #include <flotsam/core/parameters.h>
 #include <flotsam/io/run_log.h>
@@ -21,6 +22,7 @@ namespace flotsam
   {
     const char *usage =
       "usage: flotsam [--help] [--print-parameters] [--dry-run] [--resume] FILE.prm\n"
+      "       flotsam --separation DIR [--from T] [--to T] [--cut RULE]\n"
       "  --help              this text\n"
       "  --print-parameters  every parameter with its default, allowed values\n"
       "                      and documentation (units), then exit\n"
@@ -28,6 +30,12 @@ namespace flotsam
       "                      particles, then stop without writing output\n"
       "  --resume            continue the run from the checkpoint in its output\n"
       "                      directory (as 'simulation/resume = true')\n"
+      "  --separation DIR    the separation figures (partition curve, cut\n"
+      "                      density, Ep) of the run in output folder DIR, from\n"
+      "                      its particles.h5 and parameters.prm; writes\n"
+      "                      DIR/separation.csv. --from, --to: the time window\n"
+      "                      [s] (default: the run's averaging window); --cut:\n"
+      "                      median, 'maximum separation' or a height [m]\n"
       "exit status: 0 done, 1 input error, 2 run failed, 3 internal error,\n"
       "  4 stopped before the end time (SIGTERM, SIGINT, maximum wall time)\n"
       "  after writing a checkpoint\n";
@@ -54,11 +62,51 @@ namespace flotsam
     // From the first line: the run's log.txt (only rank 0 prints).
     std::unique_ptr<io::RunLog> log = root ? std::make_unique<io::RunLog>() : nullptr;
 
-    bool        print_parameters = false, dry_run = false, resume = false;
-    std::string filename;
+    bool              print_parameters = false, dry_run = false, resume = false;
+    std::string       filename;
+    SeparationRequest separation;
+    bool              separation_only = false;
     for (int a = 1; a < argc; ++a)
       {
         const std::string arg = argv[a];
+        const bool        takes_value =
+          arg == "--separation" || arg == "--from" || arg == "--to" || arg == "--cut";
+        if (takes_value && a + 1 == argc)
+          {
+            if (root)
+              std::cerr << "flotsam: " << arg << " needs a value\n" << usage;
+            return 1;
+          }
+        if (takes_value)
+          {
+            const std::string value = argv[++a];
+            try
+              {
+                if (arg == "--separation")
+                  {
+                    separation.directory = value;
+                    separation_only      = true;
+                  }
+                else if (arg == "--cut")
+                  separation.cut = value;
+                else
+                  {
+                    std::size_t  used = 0;
+                    const double t    = std::stod(value, &used);
+                    if (used != value.size())
+                      throw std::invalid_argument(value);
+                    (arg == "--from" ? separation.window_start : separation.window_end) = t;
+                  }
+              }
+            catch (const std::exception &)
+              {
+                if (root)
+                  std::cerr << "flotsam: " << arg << " needs a time in s, not '" << value
+                            << "'\n";
+                return 1;
+              }
+            continue;
+          }
         if (arg == "--help" || arg == "-h")
           {
             if (root)
@@ -85,6 +133,48 @@ namespace flotsam
               std::cerr << "flotsam: more than one parameter file given\n" << usage;
             return 1;
           }
+      }
+
+    if (!separation_only && (separation.window_start || separation.window_end ||
+                             !separation.cut.empty()))
+      {
+        if (root)
+          std::cerr << "flotsam: --from, --to and --cut go with --separation\n" << usage;
+        return 1;
+      }
+    if (separation_only)
+      {
+        if (!filename.empty())
+          {
+            if (root)
+              std::cerr << "flotsam: --separation takes an output folder, no parameter file\n"
+                        << usage;
+            return 1;
+          }
+        try
+          {
+            if (root)
+              separation_of_run(separation);
+          }
+        catch (const InputError &e)
+          {
+            std::cerr << "flotsam: error in --separation " << separation.directory << ": "
+                      << e.what() << std::endl;
+            return 1;
+          }
+        catch (const dealii::ExceptionBase &e)
+          {
+            std::cerr << "flotsam: error in --separation " << separation.directory << ": "
+                      << parameter_error_text(e) << std::endl;
+            return 1;
+          }
+        catch (const std::exception &e)
+          {
+            std::cerr << "flotsam: --separation " << separation.directory
+                      << " failed: " << e.what() << std::endl;
+            return 2;
+          }
+        return 0;
       }
 
     dealii::ParameterHandler prm;

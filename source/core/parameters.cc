@@ -11,6 +11,7 @@ namespace flotsam
     dem::DEMParameters::declare_parameters(prm);
     MeshAdaptationParameters::declare_parameters(prm);
     diagnostics::LayerParameters::declare_parameters(prm);
+    diagnostics::SeparationParameters::declare_parameters(prm);
     coupling::CouplingParameters::declare_parameters(prm);
   }
 
@@ -23,6 +24,7 @@ namespace flotsam
     particles.parse_parameters(prm);
     adaptation.parse_parameters(prm);
     layers.parse_parameters(prm);
+    separation.parse_parameters(prm);
     coupling.parse_parameters(prm);
   }
 } // namespace flotsam

@@ -24,9 +24,11 @@ namespace flotsam::diagnostics
                       "Number of layers; particles above the top layer count "
                       "in it [-].");
     prm.declare_entry("averaging start", "15", Patterns::Double(0.),
-                      "Start of the time window of the layer statistics [s].");
+                      "Start of the time window of the statistics of layers.csv and "
+                      "separation.csv [s].");
     prm.declare_entry("averaging end", "25", Patterns::Double(0.),
-                      "End of the time window of the layer statistics [s].");
+                      "End of the time window of the statistics of layers.csv and "
+                      "separation.csv [s].");
     prm.leave_subsection();
   }
 
@@ -205,6 +207,48 @@ namespace flotsam::diagnostics
       }
   }
 
+  template <int dim>
+  SeparationStatistics<dim>::SeparationStatistics(const SeparationParameters &parameters,
+                                                  const LayerParameters      &window,
+                                                  const dem::DEMParameters   &dem,
+                                                  const double domain_height)
+    : prm(parameters)
+    , densities(dem.densities)
+    , distributions(dem.n_classes(), domain_height, parameters.bin_width,
+                    parameters.n_blocks, window.averaging_start, window.averaging_end)
+  {}
+
+  template <int dim>
+  void
+  SeparationStatistics<dim>::sample(const double time, const dem::DEMSolver<dim> &dem)
+  {
+    if (!distributions.in_window(time))
+      return;
+    const unsigned int  nc = densities.size(), nb = distributions.n_bins();
+    // counts [c * nb + b], then the height sums [c]
+    std::vector<double> local(nc * nb + nc, 0.);
+    const auto         &x   = dem.positions();
+    const auto         &cls = dem.density_classes();
+    for (unsigned int i = 0; i < dem.n_local(); ++i)
+      {
+        const double height = x[i][dim - 1];
+        local[cls[i] * nb + distributions.bin(height)] += 1.;
+        local[nc * nb + cls[i]] += height;
+      }
+    std::vector<double> global(local.size());
+    Utilities::MPI::sum(local, dem.communicator(), global);
+    distributions.add_sample(time,
+                             std::vector<double>(global.begin(), global.begin() + nc * nb),
+                             std::vector<double>(global.begin() + nc * nb, global.end()));
+  }
+
+  template <int dim>
+  SeparationResult
+  SeparationStatistics<dim>::result() const
+  {
+    return analyse_separation(distributions, densities, prm.cut, prm.model);
+  }
+
   template std::map<std::string, double>
   particle_timeseries_values<2>(const dem::DEMSolver<2> &);
   template std::map<std::string, double>
@@ -219,4 +263,6 @@ namespace flotsam::diagnostics
                            double);
   template class LayerStatistics<2>;
   template class LayerStatistics<3>;
+  template class SeparationStatistics<2>;
+  template class SeparationStatistics<3>;
 } // namespace flotsam::diagnostics

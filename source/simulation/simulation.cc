@@ -79,7 +79,10 @@ namespace flotsam
     // it changes, so that a checkpoint of another version is refused with a
     // message instead of failing in the middle of reading it. Checkpoints
     // written before the number existed read as format 0.
-    constexpr unsigned int checkpoint_format = 1;
+    // Format 2 added the separation statistics; format 1 is still read,
+    // with the statistics starting empty at the resume.
+    constexpr unsigned int checkpoint_format = 2;
+    constexpr unsigned int checkpoint_format_without_separation = 1;
 
     // What a resumed run must agree with; also for the user to read.
     struct CheckpointSummary
@@ -226,6 +229,8 @@ namespace flotsam
       prm.control.output_directory, prm.particles.slab_thickness);
     layers = std::make_unique<diagnostics::LayerStatistics<dim>>(prm.layers,
                                                                  prm.particles);
+    separation = std::make_unique<diagnostics::SeparationStatistics<dim>>(
+      prm.separation, prm.layers, prm.particles, prm.geometry.height);
     if (prm.control.resume)
       resume_from_checkpoint();
     else
@@ -289,6 +294,18 @@ namespace flotsam
                    "medium/wall model = johnson jackson; doc/cases.md), this run does not"
                 << std::endl;
       }
+    if (coupling && prm.control.end_time < prm.layers.averaging_end)
+      pcout << "flotsam: note: the run ends at " << prm.control.end_time
+            << " s, "
+            << (prm.control.end_time < prm.layers.averaging_start ? "before" :
+                                                                     "inside")
+            << " the averaging window " << prm.layers.averaging_start << "-"
+            << prm.layers.averaging_end
+            << " s (diagnostics/averaging start, end) of layers.csv and separation.csv"
+            << (prm.control.end_time < prm.layers.averaging_start ?
+                  ", which will hold no samples" :
+                  "")
+            << std::endl;
     const double aspect = prm.geometry.cell_aspect_ratio(dim);
     if (aspect > 2.)
       pcout << "flotsam: warning: the mesh cells are " << aspect
@@ -655,6 +672,7 @@ namespace flotsam
         pcout << line.str() << std::endl;
       }
     layers->sample(time, *dem);
+    separation->sample(time, *dem);
     ++n_diagnostics;
   }
 
@@ -778,6 +796,8 @@ namespace flotsam
       &n_rejected_steps &rejections_by_kind &last_nonlinear_iterations &last_linear_iterations
         &n_checkpoints &timeseries_bytes &step_log_bytes &budget_bytes;
     archive &*dem &*snapshots &*layers &budget;
+    if (Archive::is_saving::value || loaded_checkpoint_format >= 2)
+      archive &*separation;
     if (continuum)
       archive &*continuum;
     if (coupling)
@@ -794,10 +814,12 @@ namespace flotsam
       throw InputError("simulation/resume",
                        "there is no checkpoint in '" + dir.string() + "'");
     const auto saved = CheckpointSummary::read(dir / "summary.txt");
-    if (saved.format != checkpoint_format)
+    if (saved.format != checkpoint_format &&
+        saved.format != checkpoint_format_without_separation)
       throw InputError("simulation/resume",
                        "the checkpoint in '" + dir.string() + "' has format " +
                          std::to_string(saved.format) + "; this flotsam reads format " +
+                         std::to_string(checkpoint_format_without_separation) + " or " +
                          std::to_string(checkpoint_format) +
                          " only (it was written by another version; start the run "
                          "again or resume it with that version)");
@@ -827,9 +849,15 @@ namespace flotsam
   Simulation<dim>::resume_from_checkpoint()
   {
     const auto    dir = checkpoint_to_resume(prm.control.output_directory);
+    loaded_checkpoint_format = CheckpointSummary::read(dir / "summary.txt").format;
     std::ifstream in(dir / "state");
     boost::archive::text_iarchive archive(in);
     serialize_run_state(archive);
+    if (loaded_checkpoint_format < 2 && time > prm.layers.averaging_start)
+      pcout << "flotsam: warning: the checkpoint (format " << loaded_checkpoint_format
+            << ") holds no separation statistics; separation.csv counts the samples "
+               "from t = "
+            << time << " s on only" << std::endl;
     dem->resume_from_checkpoint();
     if (continuum)
       continuum->resume_from_checkpoint();
@@ -886,18 +914,26 @@ namespace flotsam
   void
   Simulation<dim>::print_summary()
   {
-    const auto heights = dem->mean_height_per_class();
+    const auto now = dem->mean_height_per_class();
     std::ostringstream line;
     line << "flotsam: t = " << time << " s, " << dem->n_particles()
          << " particles in the bed (" << dem->n_removed_particles()
          << " removed); mean height per class [m]:";
-    for (unsigned int c = 0; c < heights.size(); ++c)
+    for (unsigned int c = 0; c < now.size(); ++c)
       line << ' ' << diagnostics::class_suffix(prm.particles.densities[c])
-           << ": " << std::setprecision(4) << heights[c];
-    if (coupling && heights.size() > 1 && dem->n_particles() > 0)
+           << ": " << std::setprecision(4) << now[c];
+    const auto window = coupling ? separation->result() : diagnostics::SeparationResult();
+    if (coupling)
+      line << '\n' << diagnostics::separation_report(window, prm.particles.densities);
+    if (coupling && now.size() > 1 && window.n_samples == 0)
+      line << "\nflotsam: no verdict on the density order: the run did not reach the "
+              "averaging window";
+    else if (coupling && now.size() > 1)
       {
-        // Classes are listed by density; segregated means each class sits
-        // above the next heavier one.
+        // On the window's mean heights: instantaneous ones fluctuate by
+        // more than the classes are apart. Classes are listed by density;
+        // segregated means each class sits above the next heavier one.
+        const auto &heights = window.mean_height;
         std::vector<unsigned int> order(heights.size());
         std::iota(order.begin(), order.end(), 0u);
         std::sort(order.begin(), order.end(), [&](unsigned int a, unsigned int b) {
@@ -907,7 +943,7 @@ namespace flotsam
         for (unsigned int k = 0; k + 1 < order.size(); ++k)
           if (!(heights[order[k]] > heights[order[k + 1]]))
             ++inversions;
-        line << "\nflotsam: the lightest class sits "
+        line << "\nflotsam: over the averaging window the lightest class sits "
              << (heights[order.front()] > heights[order.back()] ? "above" : "below")
              << " the heaviest (" << std::setprecision(3)
              << heights[order.front()] - heights[order.back()] << " m); "
@@ -929,7 +965,8 @@ namespace flotsam
       }
     pcout << line.str() << '\n'
           << "flotsam: results in " << prm.control.output_directory
-          << "/ (timeseries.csv, layers.csv, solution.pvd/.xdmf, "
+          << "/ (timeseries.csv, layers.csv, " << (coupling ? "separation.csv, " : "")
+          << "solution.pvd/.xdmf, "
              "particles.pvd/.h5)"
           << std::endl;
   }
@@ -1012,6 +1049,9 @@ namespace flotsam
     if (prm.control.progress_interval_wall > 0.)
       report_progress(true);
     layers->write(prm.control.output_directory + "/layers.csv", comm);
+    if (coupling && Utilities::MPI::this_mpi_process(comm) == 0)
+      diagnostics::write_separation_csv(prm.control.output_directory + "/separation.csv",
+                                        separation->result(), prm.particles.densities);
     // The summary comes last on screen, after the timings.
     if (prm.control.timer_summary)
       timer.print_summary();

@@ -15,8 +15,9 @@
 // per-particle caches start empty) grow in the particles' chaotic motion.
 // Measured serially: 3e-10 relative at most over all rows here, 1.2e-9 after
 // 0.05 s in the demo. Checked, on every row of timeseries.csv,
-// continuum_steps.csv and layers.csv (averaged over 0.03-0.1 s, across the
-// restart): agreement to 1e-7 relative (1e-12 absolute for values near
+// continuum_steps.csv, layers.csv and separation.csv (the last two averaged
+// over 0.03-0.1 s, across the restart, so the statistics carried by the
+// checkpoint are checked too): agreement to 1e-7 relative (1e-12 absolute for values near
 // zero); the same rows; the snapshot records continued, not restarted.
 
 #include <deal.II/base/mpi.h>
@@ -105,7 +106,8 @@ main(int argc, char **argv)
   MPI_Barrier(MPI_COMM_WORLD);
   run("restart-parts", 0.1, true);
 
-  for (const char *file : {"timeseries.csv", "layers.csv", "continuum_steps.csv"})
+  for (const char *file :
+       {"timeseries.csv", "layers.csv", "separation.csv", "continuum_steps.csv"})
     {
       const auto whole = test::read_rows(std::string("restart-whole/") + file);
       const auto parts = test::read_rows(std::string("restart-parts/") + file);

@@ -24,6 +24,7 @@ namespace flotsam
     dem::DEMParameters            particles;
     MeshAdaptationParameters      adaptation;
     diagnostics::LayerParameters  layers;
+    diagnostics::SeparationParameters separation;
     coupling::CouplingParameters  coupling;
 
     static void

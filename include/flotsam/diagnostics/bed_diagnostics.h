@@ -5,6 +5,7 @@
 
 #include <flotsam/coupling/particle_fluid_coupling.h>
 #include <flotsam/dem/dem_solver.h>
+#include <flotsam/diagnostics/separation.h>
 
 #include <map>
 #include <string>
@@ -83,6 +84,38 @@ namespace flotsam::diagnostics
     // mass share sums [layer * n_classes + class]
     std::vector<double> share_sum;
     unsigned int        samples = 0;
+  };
+
+  // The particle height distributions of the averaging window, sampled with
+  // the diagnostics rows, and the separation figures read from them
+  // (separation.h).
+  template <int dim>
+  class SeparationStatistics
+  {
+  public:
+    SeparationStatistics(const SeparationParameters &parameters,
+                         const LayerParameters      &window,
+                         const dem::DEMParameters   &dem,
+                         double                      domain_height);
+
+    // Collective.
+    void
+    sample(double time, const dem::DEMSolver<dim> &dem);
+
+    SeparationResult
+    result() const;
+
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int)
+    {
+      ar &distributions;
+    }
+
+  private:
+    SeparationParameters prm;
+    std::vector<double>  densities;
+    HeightDistributions  distributions;
   };
 } // namespace flotsam::diagnostics
 

@@ -126,6 +126,9 @@ namespace flotsam
     diagnostics::MomentumBudgetRecorder<dim>       budget;
     std::unique_ptr<io::SnapshotWriter<dim>>       snapshots;
     std::unique_ptr<diagnostics::LayerStatistics<dim>> layers;
+    std::unique_ptr<diagnostics::SeparationStatistics<dim>> separation;
+    // Of the checkpoint resumed from: older formats lack some state.
+    unsigned int loaded_checkpoint_format = 0;
 
     double       time = 0., last_dt = 0., proposed_dt = 0.;
     unsigned int last_nonlinear_iterations = 0, last_linear_iterations = 0,
