@@ -43,6 +43,9 @@ namespace flotsam
     if (!request.cut.empty())
       separation.cut = diagnostics::parse_cut_rule(request.cut, "--cut");
 
+    if (!fs::exists(dir / "particles.h5"))
+      throw RunError("there is no particles.h5 in '" + dir.string() +
+                     "' (a run with 'simulation/output format = vtu' or without snapshots)");
     std::vector<io::ParticleSnapshot> snapshots;
     double                            top = 0.;
     io::for_each_particle_snapshot((dir / "particles.h5").string(),

@@ -27,6 +27,13 @@ namespace flotsam
     prm.declare_entry("output interval", "0.1", Double(0.),
                       "Simulated time between field and particle snapshots "
                       "[s]; 0 disables snapshots.");
+    prm.declare_entry("output format", "both", Selection("both|vtu|hdf5"),
+                      "Files of each snapshot: 'vtu' (solution.pvd and "
+                      "particles.pvd over compressed .vtu, for ParaView), "
+                      "'hdf5' (solution.xdmf and particles.xdmf over "
+                      "solution_*.h5 and particles.h5, for ParaView and the "
+                      "scripts: plot-results, validation, flotsam "
+                      "--separation), or both [-].");
     prm.declare_entry("diagnostics interval", "0.01", Double(0.),
                       "Simulated time between rows of timeseries.csv [s].");
     prm.declare_entry("progress interval", "5", Double(0.),
@@ -105,6 +112,8 @@ namespace flotsam
     output_directory       = prm.get("output directory");
     overwrite_output       = prm.get_bool("overwrite output");
     output_interval        = prm.get_double("output interval");
+    output_vtu             = prm.get("output format") != "hdf5";
+    output_hdf5            = prm.get("output format") != "vtu";
     diagnostics_interval   = prm.get_double("diagnostics interval");
     progress_interval_wall = prm.get_double("progress interval");
     timer_summary          = prm.get_bool("timer summary");

@@ -18,7 +18,10 @@
 
 #include <hdf5.h>
 
+#include <array>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 
@@ -96,9 +99,13 @@ namespace flotsam::io
 
   template <int dim>
   SnapshotWriter<dim>::SnapshotWriter(const std::string &directory,
-                                      const double       slab_thickness)
+                                      const double       slab_thickness,
+                                      const bool         write_vtu,
+                                      const bool         write_hdf5)
     : directory(directory)
     , slab_thickness(slab_thickness)
+    , vtu(write_vtu)
+    , hdf5(write_hdf5)
   {}
 
   template <int dim>
@@ -155,14 +162,19 @@ namespace flotsam::io
       add_fields(data_out);
     data_out.build_patches();
 
-    const std::string vtu = data_out.write_vtu_with_pvtu_record(
-      directory + "/", "solution", counter, comm, 5);
-    field_records.emplace_back(time, vtu);
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
+    if (vtu)
       {
-        std::ofstream pvd(directory + "/solution.pvd");
-        DataOutBase::write_pvd_record(pvd, field_records);
+        const std::string record = data_out.write_vtu_with_pvtu_record(
+          directory + "/", "solution", counter, comm, 5);
+        field_records.emplace_back(time, record);
+        if (Utilities::MPI::this_mpi_process(comm) == 0)
+          {
+            std::ofstream pvd(directory + "/solution.pvd");
+            DataOutBase::write_pvd_record(pvd, field_records);
+          }
       }
+    if (!hdf5)
+      return;
 
     DataOutBase::DataOutFilter filter(
       DataOutBase::DataOutFilterFlags(/*filter_duplicate_vertices=*/false,
@@ -183,8 +195,20 @@ namespace flotsam::io
     const ParticleForceHook                              &fluid_forces)
   {
     const MPI_Comm comm = tria.get_communicator();
-    using namespace dem::property;
+    if (vtu)
+      write_particle_vtu(time, comm, particles, fluid_forces);
+    if (hdf5)
+      write_particle_hdf5(time, comm, particles, fluid_forces);
+  }
 
+  template <int dim>
+  void
+  SnapshotWriter<dim>::write_particle_vtu(const double                                time,
+                                          const MPI_Comm                              comm,
+                                          const Particles::ParticleHandler<dim, dim> &particles,
+                                          const ParticleForceHook &fluid_forces)
+  {
+    using namespace dem::property;
     // The fluid forces live in the coupling, not in the particle properties,
     // so the VTU patches are built here instead of by Particles::DataOut.
     ParticlePatches<dim> particle_out;
@@ -206,17 +230,56 @@ namespace flotsam::io
             values.push_back(d < dim ? part[d] : 0.);
         particle_out.add(p.get_location(), values);
       }
-    const std::string vtu = particle_out.write_vtu_with_pvtu_record(
+    const std::string record = particle_out.write_vtu_with_pvtu_record(
       directory + "/", "particles", counter, comm, 5);
-    particle_records.emplace_back(time, vtu);
+    particle_records.emplace_back(time, record);
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      {
+        std::ofstream pvd(directory + "/particles.pvd");
+        DataOutBase::write_pvd_record(pvd, particle_records);
+      }
+  }
 
-    // HDF5: gathered on rank 0, one group per snapshot.
+  namespace
+  {
+    // The datasets of a particles.h5 snapshot: name, components, HDF5 type
+    // of the XDMF entry.
+    struct ParticleDataset
+    {
+      const char  *name;
+      unsigned int components;
+      bool         integer;
+    };
+    const std::array<ParticleDataset, 10> particle_datasets = {{{"id", 1, true},
+                                                                {"density_class", 1, true},
+                                                                {"diameter", 1, false},
+                                                                {"density", 1, false},
+                                                                {"position", 3, false},
+                                                                {"velocity", 3, false},
+                                                                {"force", 3, false},
+                                                                {"gas_drag", 3, false},
+                                                                {"medium_drag", 3, false},
+                                                                {"pressure_force", 3, false}}};
+  } // namespace
+
+  template <int dim>
+  void
+  SnapshotWriter<dim>::write_particle_hdf5(const double                                time,
+                                           const MPI_Comm                              comm,
+                                           const Particles::ParticleHandler<dim, dim> &particles,
+                                           const ParticleForceHook &fluid_forces)
+  {
+    using namespace dem::property;
+    // Gathered on rank 0, one group per snapshot; per particle the values
+    // of particle_datasets in their order.
     std::vector<double> local;
     for (const auto &p : particles)
       {
         const auto props = p.get_properties();
         local.push_back(p.get_id());
         local.push_back(props[density_class]);
+        local.push_back(props[diameter]);
+        local.push_back(props[density]);
         for (unsigned int d = 0; d < 3; ++d)
           local.push_back(d < dim ? p.get_location()[d] : 0.);
         for (unsigned int d = 0; d < 3; ++d)
@@ -234,39 +297,93 @@ namespace flotsam::io
     if (Utilities::MPI::this_mpi_process(comm) != 0)
       return;
 
-    std::ofstream pvd(directory + "/particles.pvd");
-    DataOutBase::write_pvd_record(pvd, particle_records);
-
-    const std::vector<std::string> dataset_names = {
-      "id", "density_class", "position", "velocity", "force",
-      "gas_drag", "medium_drag", "pressure_force"};
-    constexpr unsigned int   stride = 2 + 6 * 3;
-    std::vector<std::vector<double>> columns(dataset_names.size());
+    unsigned int stride = 0;
+    for (const auto &d : particle_datasets)
+      stride += d.components;
+    std::vector<std::vector<double>> columns(particle_datasets.size());
     for (const auto &chunk : all)
       for (unsigned int k = 0; k + stride <= chunk.size(); k += stride)
+        for (unsigned int c = 0, offset = k; c < columns.size(); ++c)
+          for (unsigned int d = 0; d < particle_datasets[c].components; ++d)
+            columns[c].push_back(chunk[offset++]);
+    {
+      const std::string filename = directory + "/particles.h5";
+      HDF5::File        file(filename,
+                      counter == 0 ? HDF5::File::FileAccessMode::create :
+                                     HDF5::File::FileAccessMode::open);
+      auto group = file.create_group("snapshot_" + Utilities::int_to_string(counter, 5));
+      group.set_attribute("time", time);
+      const hsize_t n = columns[0].size();
+      for (unsigned int c = 0; n > 0 && c < columns.size(); ++c)
         {
-          columns[0].push_back(chunk[k]);
-          columns[1].push_back(chunk[k + 1]);
-          for (unsigned int c = 2; c < columns.size(); ++c)
-            for (unsigned int d = 0; d < 3; ++d)
-              columns[c].push_back(chunk[k + 2 + 3 * (c - 2) + d]);
+          const auto &d = particle_datasets[c];
+          const std::vector<hsize_t> dims =
+            d.components == 1 ? std::vector<hsize_t>{n} : std::vector<hsize_t>{n, 3};
+          if (d.integer)
+            group.create_dataset<unsigned int>(d.name, dims)
+              .write(std::vector<unsigned int>(columns[c].begin(), columns[c].end()));
+          else
+            group.create_dataset<double>(d.name, dims).write(columns[c]);
         }
+    }
+    write_particle_xdmf();
+  }
+
+  template <int dim>
+  void
+  SnapshotWriter<dim>::write_particle_xdmf() const
+  {
+    // From particles.h5 itself, so that a resumed run needs no state: a
+    // temporal collection of point clouds, one per snapshot with particles.
     const std::string filename = directory + "/particles.h5";
-    HDF5::File        file(filename,
-                    counter == 0 ? HDF5::File::FileAccessMode::create :
-                                   HDF5::File::FileAccessMode::open);
-    auto group = file.create_group("snapshot_" + Utilities::int_to_string(counter, 5));
-    group.set_attribute("time", time);
-    const hsize_t n = columns[0].size();
-    for (unsigned int c = 0; c < columns.size(); ++c)
+    const hid_t       file     = H5Fopen(filename.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file < 0)
+      throw RunError("cannot read '" + filename + "' to write particles.xdmf");
+    std::ofstream xdmf(directory + "/particles.xdmf");
+    xdmf << "<?xml version=\"1.0\" ?>\n"
+         << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+         << "<Xdmf Version=\"2.0\">\n  <Domain>\n"
+         << "    <Grid Name=\"particles\" GridType=\"Collection\" "
+            "CollectionType=\"Temporal\">\n";
+    for (unsigned int k = 0; k <= counter; ++k)
       {
-        const std::vector<hsize_t> dims =
-          (c < 2) ? std::vector<hsize_t>{n} : std::vector<hsize_t>{n, 3};
-        if (n == 0)
+        const std::string group = "snapshot_" + Utilities::int_to_string(k, 5);
+        if (H5Lexists(file, group.c_str(), H5P_DEFAULT) <= 0)
+          break;
+        double      time = 0.;
+        const hid_t a =
+          H5Aopen_by_name(file, group.c_str(), "time", H5P_DEFAULT, H5P_DEFAULT);
+        H5Aread(a, H5T_NATIVE_DOUBLE, &time);
+        H5Aclose(a);
+        if (H5Lexists(file, (group + "/id").c_str(), H5P_DEFAULT) <= 0)
           continue;
-        auto dataset = group.create_dataset<double>(dataset_names[c], dims);
-        dataset.write(columns[c]);
+        const hid_t set   = H5Dopen2(file, (group + "/id").c_str(), H5P_DEFAULT);
+        const hid_t space = H5Dget_space(set);
+        const auto  n     = H5Sget_simple_extent_npoints(space);
+        H5Sclose(space);
+        H5Dclose(set);
+        const auto item = [&](const ParticleDataset &d) {
+          std::ostringstream s;
+          s << "<DataItem Dimensions=\"" << n << (d.components == 3 ? " 3" : "")
+            << "\" NumberType=\"" << (d.integer ? "UInt\" Precision=\"4" : "Float\" Precision=\"8")
+            << "\" Format=\"HDF\">particles.h5:/" << group << "/" << d.name << "</DataItem>";
+          return s.str();
+        };
+        xdmf << std::setprecision(17) << "      <Grid Name=\"particles\" GridType=\"Uniform\">\n"
+             << "        <Time Value=\"" << time << "\"/>\n"
+             << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+             << "\" NodesPerElement=\"1\"/>\n"
+             << "        <Geometry GeometryType=\"XYZ\">\n          "
+             << item(particle_datasets[4]) << "\n        </Geometry>\n";
+        for (const auto &d : particle_datasets)
+          if (std::string(d.name) != "position")
+            xdmf << "        <Attribute Name=\"" << d.name << "\" AttributeType=\""
+                 << (d.components == 3 ? "Vector" : "Scalar") << "\" Center=\"Node\">\n          "
+                 << item(d) << "\n        </Attribute>\n";
+        xdmf << "      </Grid>\n";
       }
+    H5Fclose(file);
+    xdmf << "    </Grid>\n  </Domain>\n</Xdmf>\n";
   }
 
   template <int dim>
@@ -287,6 +404,7 @@ namespace flotsam::io
         H5Ldelete(file, group.c_str(), H5P_DEFAULT);
       }
     H5Fclose(file);
+    write_particle_xdmf();
   }
 
   template class SnapshotWriter<2>;

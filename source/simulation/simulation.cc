@@ -226,7 +226,8 @@ namespace flotsam
           }
       }
     snapshots = std::make_unique<io::SnapshotWriter<dim>>(
-      prm.control.output_directory, prm.particles.slab_thickness);
+      prm.control.output_directory, prm.particles.slab_thickness, prm.control.output_vtu,
+      prm.control.output_hdf5);
     layers = std::make_unique<diagnostics::LayerStatistics<dim>>(prm.layers,
                                                                  prm.particles);
     separation = std::make_unique<diagnostics::SeparationStatistics<dim>>(
@@ -357,7 +358,9 @@ namespace flotsam
           throw RunError("--dry-run could not write a test snapshot: " + failure);
         auto kept = std::move(snapshots);
         snapshots =
-          std::make_unique<io::SnapshotWriter<dim>>(folder.string(), prm.particles.slab_thickness);
+          std::make_unique<io::SnapshotWriter<dim>>(folder.string(), prm.particles.slab_thickness,
+                                                    prm.control.output_vtu,
+                                                    prm.control.output_hdf5);
         write_snapshot();
         --n_snapshots;
         snapshots = std::move(kept);
@@ -965,10 +968,13 @@ namespace flotsam
       }
     pcout << line.str() << '\n'
           << "flotsam: results in " << prm.control.output_directory
-          << "/ (timeseries.csv, layers.csv, " << (coupling ? "separation.csv, " : "")
-          << "solution.pvd/.xdmf, "
-             "particles.pvd/.h5)"
-          << std::endl;
+          << "/ (timeseries.csv, layers.csv" << (coupling ? ", separation.csv" : "");
+    const auto &c = prm.control;
+    if (c.output_interval > 0.)
+      pcout << (c.output_vtu && c.output_hdf5 ? ", solution.pvd/.xdmf, particles.pvd/.xdmf" :
+                c.output_vtu                  ? ", solution.pvd, particles.pvd" :
+                                                ", solution.xdmf, particles.xdmf");
+    pcout << ")" << std::endl;
   }
 
   template <int dim>

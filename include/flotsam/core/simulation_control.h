@@ -17,6 +17,8 @@ namespace flotsam
     std::string  output_directory;
     bool         overwrite_output;
     double       output_interval;
+    bool         output_vtu;  // output format: vtu or both
+    bool         output_hdf5; // output format: hdf5 or both
     double       diagnostics_interval;
     double       progress_interval_wall;
     bool         timer_summary;

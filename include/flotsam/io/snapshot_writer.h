@@ -4,6 +4,8 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/particles/particle.h>
 
+#include <mpi.h>
+
 #include <array>
 #include <functional>
 #include <string>
@@ -31,13 +33,17 @@ namespace flotsam::io
 {
   // Snapshots for ParaView and for scripts: fields on the mesh as
   // solution.pvd (VTU) and solution.xdmf (HDF5), particles as particles.pvd
-  // (VTU) and particles.h5 (one group per snapshot with id, density class,
-  // position, velocity, force), both with the three fluid forces.
+  // (VTU) and particles.h5 with particles.xdmf (one group per snapshot with
+  // id, density class, diameter, density, position, velocity, force), both
+  // with the three fluid forces; VTU, HDF5 or both.
   template <int dim>
   class SnapshotWriter
   {
   public:
-    SnapshotWriter(const std::string &directory, double slab_thickness);
+    SnapshotWriter(const std::string &directory,
+                   double             slab_thickness,
+                   bool               write_vtu  = true,
+                   bool               write_hdf5 = true);
     ~SnapshotWriter();
 
     // add_fields attaches the continuum's fields, if there are any.
@@ -79,8 +85,23 @@ namespace flotsam::io
                     const dealii::Particles::ParticleHandler<dim, dim> &particles,
                     const ParticleForceHook                            &fluid_forces);
 
+    void
+    write_particle_vtu(double                                              time,
+                       MPI_Comm                                            comm,
+                       const dealii::Particles::ParticleHandler<dim, dim> &particles,
+                       const ParticleForceHook                            &fluid_forces);
+    void
+    write_particle_hdf5(double                                              time,
+                        MPI_Comm                                            comm,
+                        const dealii::Particles::ParticleHandler<dim, dim> &particles,
+                        const ParticleForceHook                            &fluid_forces);
+    // particles.xdmf for the snapshots in particles.h5 so far (rank 0).
+    void
+    write_particle_xdmf() const;
+
     std::string                                directory;
     double                                     slab_thickness;
+    bool                                       vtu, hdf5;
     unsigned int                               counter = 0;
     std::vector<std::pair<double, std::string>> field_records, particle_records;
     std::vector<dealii::XDMFEntry>              xdmf_entries;
