@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace flotsam::diagnostics
 {
@@ -214,9 +215,31 @@ namespace flotsam::diagnostics
                                                   const double domain_height)
     : prm(parameters)
     , densities(dem.densities)
+    , window_start(window.averaging_start)
+    , window_end(window.averaging_end)
+    , top(domain_height)
     , distributions(dem.n_classes(), domain_height, parameters.bin_width,
                     parameters.n_blocks, window.averaging_start, window.averaging_end)
   {}
+
+  template <int dim>
+  std::string
+  SeparationStatistics<dim>::settings_changed_since_checkpoint() const
+  {
+    const HeightDistributions configured(densities.size(), top, prm.bin_width, prm.n_blocks,
+                                         window_start, window_end);
+    std::ostringstream s;
+    if (distributions.window_start() != window_start || distributions.window_end() != window_end)
+      s << " window " << distributions.window_start() << "-" << distributions.window_end()
+        << " s (now " << window_start << "-" << window_end << " s)";
+    if (distributions.n_blocks() != prm.n_blocks)
+      s << " " << distributions.n_blocks() << " blocks (now " << prm.n_blocks << ")";
+    if (distributions.bin_width() != prm.bin_width ||
+        distributions.n_bins() != configured.n_bins() ||
+        distributions.n_classes() != configured.n_classes())
+      s << " bins of " << distributions.bin_width() << " m (now " << prm.bin_width << " m)";
+    return s.str();
+  }
 
   template <int dim>
   void

@@ -437,11 +437,21 @@ namespace flotsam::diagnostics
       return result;
     std::vector<double>              cut_h, rho50, ep, imperfection;
     std::vector<std::vector<double>> sinks(nc), heights(nc);
+    // A fit's error only from fits of the same kind: a leave-one-out that
+    // lost a class (all its samples in the block left out) or whose status
+    // differs would give a finite but meaningless spread. rho50 has none
+    // when the curve is a step between classes or flat.
+    bool fits_comparable = result.fit.status == FitStatus::fitted ||
+                           result.fit.status == FitStatus::cut_outside_classes;
     for (const unsigned int left_out : filled)
       {
         std::vector<bool> others(distributions.n_blocks(), true);
         others[left_out] = false;
         const auto r     = analyse_separation(distributions, densities, cut, model, others);
+        fits_comparable  = fits_comparable && r.fit.status == result.fit.status;
+        for (unsigned int c = 0; c < nc; ++c)
+          fits_comparable = fits_comparable && std::isfinite(r.sinks_fraction[c]) ==
+                                                 std::isfinite(result.sinks_fraction[c]);
         cut_h.push_back(r.cut_height);
         rho50.push_back(r.fit.cut_density);
         ep.push_back(r.fit.ecart_probable);
@@ -453,9 +463,12 @@ namespace flotsam::diagnostics
           }
       }
     result.cut_height_se     = jackknife_error(cut_h);
-    result.cut_density_se    = jackknife_error(rho50);
-    result.ecart_probable_se = jackknife_error(ep);
-    result.imperfection_se   = jackknife_error(imperfection);
+    if (fits_comparable)
+      {
+        result.cut_density_se    = jackknife_error(rho50);
+        result.ecart_probable_se = jackknife_error(ep);
+        result.imperfection_se   = jackknife_error(imperfection);
+      }
     for (unsigned int c = 0; c < nc; ++c)
       {
         result.sinks_fraction_se[c] = jackknife_error(sinks[c]);

@@ -294,9 +294,28 @@ namespace flotsam::io
             local.push_back(d < dim ? part[d] : 0.);
       }
     const auto all = Utilities::MPI::gather(comm, local, 0);
-    if (Utilities::MPI::this_mpi_process(comm) != 0)
-      return;
+    // Rank 0 writes; its failure is every rank's, so that none waits in the
+    // next collective for a rank that has thrown.
+    std::string failure;
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      try
+        {
+          write_particle_file(time, all);
+        }
+      catch (const RunError &e)
+        {
+          failure = e.what();
+        }
+    failure = Utilities::MPI::broadcast(comm, failure, 0);
+    if (!failure.empty())
+      throw RunError(failure);
+  }
 
+  template <int dim>
+  void
+  SnapshotWriter<dim>::write_particle_file(const double                            time,
+                                           const std::vector<std::vector<double>> &all) const
+  {
     unsigned int stride = 0;
     for (const auto &d : particle_datasets)
       stride += d.components;
@@ -308,9 +327,12 @@ namespace flotsam::io
             columns[c].push_back(chunk[offset++]);
     {
       const std::string filename = directory + "/particles.h5";
-      HDF5::File        file(filename,
-                      counter == 0 ? HDF5::File::FileAccessMode::create :
-                                     HDF5::File::FileAccessMode::open);
+      // Created also when a run resumed with another output format has
+      // none yet.
+      HDF5::File file(filename,
+                      counter == 0 || !std::filesystem::exists(filename) ?
+                        HDF5::File::FileAccessMode::create :
+                        HDF5::File::FileAccessMode::open);
       auto group = file.create_group("snapshot_" + Utilities::int_to_string(counter, 5));
       group.set_attribute("time", time);
       const hsize_t n = columns[0].size();
@@ -335,55 +357,86 @@ namespace flotsam::io
   {
     // From particles.h5 itself, so that a resumed run needs no state: a
     // temporal collection of point clouds, one per snapshot with particles.
+    // Datasets are listed as the file has them (a folder continued from an
+    // older version has fewer, with ids as floats).
     const std::string filename = directory + "/particles.h5";
     const hid_t       file     = H5Fopen(filename.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (file < 0)
       throw RunError("cannot read '" + filename + "' to write particles.xdmf");
-    std::ofstream xdmf(directory + "/particles.xdmf");
-    xdmf << "<?xml version=\"1.0\" ?>\n"
+    std::ostringstream xdmf;
+    xdmf << std::setprecision(17) << "<?xml version=\"1.0\" ?>\n"
          << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
          << "<Xdmf Version=\"2.0\">\n  <Domain>\n"
          << "    <Grid Name=\"particles\" GridType=\"Collection\" "
             "CollectionType=\"Temporal\">\n";
-    for (unsigned int k = 0; k <= counter; ++k)
+    bool readable = true;
+    // Dimensions, number type and precision of a dataset; empty if absent.
+    const auto item = [&](const std::string &path) -> std::string {
+      if (H5Lexists(file, path.c_str(), H5P_DEFAULT) <= 0)
+        return "";
+      const hid_t set = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+      if (set < 0)
+        return readable = false, "";
+      const hid_t space = H5Dget_space(set), type = H5Dget_type(set);
+      hsize_t     dims[2] = {0, 0};
+      const int   rank    = H5Sget_simple_extent_dims(space, dims, nullptr);
+      const bool  integer = H5Tget_class(type) == H5T_INTEGER;
+      const auto  bytes   = H5Tget_size(type);
+      H5Tclose(type);
+      H5Sclose(space);
+      H5Dclose(set);
+      if (rank < 1)
+        return readable = false, "";
+      std::ostringstream s;
+      s << "<DataItem Dimensions=\"" << dims[0] << (rank == 2 ? " " + std::to_string(dims[1]) : "")
+        << "\" NumberType=\"" << (integer ? "UInt" : "Float") << "\" Precision=\"" << bytes
+        << "\" Format=\"HDF\">particles.h5:" << path << "</DataItem>";
+      return s.str();
+    };
+    for (unsigned int k = 0; readable; ++k)
       {
-        const std::string group = "snapshot_" + Utilities::int_to_string(k, 5);
+        const std::string group = "/snapshot_" + Utilities::int_to_string(k, 5);
         if (H5Lexists(file, group.c_str(), H5P_DEFAULT) <= 0)
           break;
+        const std::string position = item(group + "/position");
+        if (position.empty())
+          continue;
         double      time = 0.;
         const hid_t a =
           H5Aopen_by_name(file, group.c_str(), "time", H5P_DEFAULT, H5P_DEFAULT);
-        H5Aread(a, H5T_NATIVE_DOUBLE, &time);
-        H5Aclose(a);
-        if (H5Lexists(file, (group + "/id").c_str(), H5P_DEFAULT) <= 0)
-          continue;
-        const hid_t set   = H5Dopen2(file, (group + "/id").c_str(), H5P_DEFAULT);
-        const hid_t space = H5Dget_space(set);
-        const auto  n     = H5Sget_simple_extent_npoints(space);
-        H5Sclose(space);
-        H5Dclose(set);
-        const auto item = [&](const ParticleDataset &d) {
-          std::ostringstream s;
-          s << "<DataItem Dimensions=\"" << n << (d.components == 3 ? " 3" : "")
-            << "\" NumberType=\"" << (d.integer ? "UInt\" Precision=\"4" : "Float\" Precision=\"8")
-            << "\" Format=\"HDF\">particles.h5:/" << group << "/" << d.name << "</DataItem>";
-          return s.str();
-        };
-        xdmf << std::setprecision(17) << "      <Grid Name=\"particles\" GridType=\"Uniform\">\n"
+        readable = a >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &time) >= 0;
+        if (a >= 0)
+          H5Aclose(a);
+        const std::string n = position.substr(position.find('"') + 1,
+                                              position.find(' ', position.find('"')) -
+                                                position.find('"') - 1);
+        xdmf << "      <Grid Name=\"particles\" GridType=\"Uniform\">\n"
              << "        <Time Value=\"" << time << "\"/>\n"
              << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
              << "\" NodesPerElement=\"1\"/>\n"
-             << "        <Geometry GeometryType=\"XYZ\">\n          "
-             << item(particle_datasets[4]) << "\n        </Geometry>\n";
+             << "        <Geometry GeometryType=\"XYZ\">\n          " << position
+             << "\n        </Geometry>\n";
         for (const auto &d : particle_datasets)
-          if (std::string(d.name) != "position")
+          if (const std::string entry = item(group + "/" + d.name);
+              std::string(d.name) != "position" && !entry.empty())
             xdmf << "        <Attribute Name=\"" << d.name << "\" AttributeType=\""
                  << (d.components == 3 ? "Vector" : "Scalar") << "\" Center=\"Node\">\n          "
-                 << item(d) << "\n        </Attribute>\n";
+                 << entry << "\n        </Attribute>\n";
         xdmf << "      </Grid>\n";
       }
     H5Fclose(file);
+    if (!readable)
+      throw RunError("'" + filename + "' has a snapshot that cannot be read");
     xdmf << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+    // Replaced whole, so that a reader never sees half a file.
+    const std::string target = directory + "/particles.xdmf";
+    {
+      std::ofstream out(target + ".new");
+      out << xdmf.str();
+      if (!out)
+        throw RunError("cannot write '" + target + ".new'");
+    }
+    std::filesystem::rename(target + ".new", target);
   }
 
   template <int dim>

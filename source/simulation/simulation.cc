@@ -856,6 +856,10 @@ namespace flotsam
     std::ifstream in(dir / "state");
     boost::archive::text_iarchive archive(in);
     serialize_run_state(archive);
+    if (const auto changed = separation->settings_changed_since_checkpoint();
+        loaded_checkpoint_format >= 2 && !changed.empty())
+      pcout << "flotsam: warning: separation.csv keeps the statistics of the checkpoint:"
+            << changed << std::endl;
     if (loaded_checkpoint_format < 2 && time > prm.layers.averaging_start)
       pcout << "flotsam: warning: the checkpoint (format " << loaded_checkpoint_format
             << ") holds no separation statistics; separation.csv counts the samples "

@@ -105,6 +105,12 @@ namespace flotsam::diagnostics
     SeparationResult
     result() const;
 
+    // After a resume: how the statistics carried by the checkpoint (window,
+    // blocks, bins) differ from this run's parameters; empty if they agree.
+    // They are kept: the samples already taken cannot be rebinned.
+    std::string
+    settings_changed_since_checkpoint() const;
+
     template <class Archive>
     void
     serialize(Archive &ar, const unsigned int)
@@ -115,6 +121,7 @@ namespace flotsam::diagnostics
   private:
     SeparationParameters prm;
     std::vector<double>  densities;
+    double               window_start, window_end, top;
     HeightDistributions  distributions;
   };
 } // namespace flotsam::diagnostics

@@ -95,6 +95,10 @@ namespace flotsam::io
                         MPI_Comm                                            comm,
                         const dealii::Particles::ParticleHandler<dim, dim> &particles,
                         const ParticleForceHook                            &fluid_forces);
+    // particles.h5's group of this snapshot from the gathered values of
+    // all ranks, and particles.xdmf (rank 0).
+    void
+    write_particle_file(double time, const std::vector<std::vector<double>> &all) const;
     // particles.xdmf for the snapshots in particles.h5 so far (rank 0).
     void
     write_particle_xdmf() const;
