@@ -233,6 +233,14 @@ namespace flotsam::continuum::internal
   // gives vanishes, so the empty freeboard gets neither infinite Theta nor
   // viscosity.
   constexpr double kinetic_theory_dilute_limit = 1e-4;
+
+  // Below this medium fraction the medium velocity transports nothing that
+  // matters: it bounds neither the CFL step nor the outer iterations. It is
+  // defined there only through the dilute-limit regularisation of its
+  // momentum equation, and in the freeboard it swung by 0.5 m/s between
+  // outer iterations where eps_m was 1e-13, failing the velocity test of
+  // 30 % of the steps that needed a further iteration.
+  constexpr double medium_presence_limit = 1e-4;
 } // namespace flotsam::continuum::internal
 
 #endif

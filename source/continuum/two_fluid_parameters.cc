@@ -108,7 +108,9 @@ namespace flotsam::continuum
                       "by less than this at every node [-] ...");
     prm.declare_entry("velocity tolerance", "1e-2", Patterns::Double(0.),
                       "... and the velocities by less than this times the "
-                      "largest of their magnitude and the inlet velocity, "
+                      "largest of their magnitude and the inlet velocity "
+                      "(the medium's only where eps_m >= 1e-4: elsewhere it "
+                      "transports nothing), "
                       "and (pde model) Theta by less than this times its "
                       "largest value [-].");
     prm.declare_entry("linear solver tolerance", "1e-10", Patterns::Double(0.),

@@ -24,6 +24,8 @@
 #include <flotsam/continuum/two_fluid_solver.h>
 #include <flotsam/core/input_error.h>
 
+#include "discrete_operators.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
@@ -527,7 +529,7 @@ namespace flotsam::continuum
                 cell->vertex_dof_index(v, 0))];
               // Where there is no medium, its velocity transports nothing.
               const bool medium_present =
-                eps_m(cell->vertex_dof_index(v, 0)) > 1e-4;
+                eps_m(cell->vertex_dof_index(v, 0)) > internal::medium_presence_limit;
               for (unsigned int phase = 0; phase < (medium_present ? 2u : 1u); ++phase)
                 {
                   double s2 = 0.;
@@ -610,12 +612,23 @@ namespace flotsam::continuum
             d_theta   = std::max(d_theta, std::abs(theta(i) - previous_theta(i)));
             theta_max = std::max(theta_max, double(theta(i)));
           }
-        for (const auto i : owned_v)
-          {
-            finite = finite && std::isfinite(u(i));
-            d_u    = std::max(d_u, std::abs(u(i) - previous_u(i)));
-            u_max  = std::max(u_max, std::abs(u(i)));
-          }
+        // Per node, over the ghosts too (each is another rank's owned
+        // value, so the maxima over all ranks are those of the owned
+        // nodes): the medium velocity counts only where there is medium.
+        {
+          const double *e_l = local_values(eps_m), *u_l = local_values(u),
+                       *u_prev_l = local_values(previous_u);
+          for (unsigned int k = 0; k < node_velocity_lids.size(); ++k)
+            for (unsigned int c = 0; c < 2 * dim; ++c)
+              {
+                const double value = u_l[node_velocity_lids[k][c]];
+                finite = finite && std::isfinite(value);
+                if (c >= dim && e_l[k] < internal::medium_presence_limit)
+                  continue;
+                d_u   = std::max(d_u, std::abs(value - u_prev_l[node_velocity_lids[k][c]]));
+                u_max = std::max(u_max, std::abs(value));
+              }
+        }
         finite  = Utilities::MPI::min(finite ? 1 : 0, comm) == 1;
         eps_min = Utilities::MPI::min(eps_min, comm);
         eps_max = Utilities::MPI::max(eps_max, comm);
