@@ -780,29 +780,32 @@ namespace flotsam::continuum
     result.mean_speed_medium = eps_volume > 0. ? eps_speed / eps_volume : 0.;
     result.pressure_drop     = inlet_p / inlet_area - prm.outlet_pressure;
 
-    // Bed surface: first bin (from the bottom) below half the packed value,
-    // interpolated linearly between bin centres.
+    // Bed surface: the top of the highest bin at or above half the packed
+    // value, interpolated linearly between bin centres. Searched from the
+    // top: heavy particles piled on the distributor leave little room for
+    // the medium there (eps_m 0.1 over the bottom bin in case 1 at 24.8 s),
+    // and a search from the bottom then put the surface at zero.
     const double threshold = 0.5 * prm.medium.packing_fraction;
     result.bed_height      = 0.;
-    double previous        = bin_volume[0] > 0. ? bin_eps[0] / bin_volume[0] : 0.;
-    for (unsigned int b = 0; b < n_bins; ++b)
+    double above           = 0.; // the mean of the next non-empty bin up
+    double y_above         = geometry.height;
+    for (unsigned int b = n_bins; b-- > 0;)
       {
         // Coarse cells leave bins between their quadrature points empty.
         if (bin_volume[b] == 0.)
           continue;
         const double mean = bin_eps[b] / bin_volume[b];
         const double y    = (b + 0.5) * geometry.height / n_bins;
-        if (mean < threshold)
+        if (mean >= threshold)
           {
-            if (b == 0)
-              result.bed_height = 0.;
-            else
-              result.bed_height =
-                y - geometry.height / n_bins * (threshold - mean) /
-                      std::max(previous - mean, 1e-300);
+            result.bed_height =
+              b + 1 == n_bins ?
+                geometry.height :
+                y + (y_above - y) * (mean - threshold) / std::max(mean - above, 1e-300);
             break;
           }
-        previous = mean;
+        above   = mean;
+        y_above = y;
       }
 
     // Pressure at the bottom centre: the cell owning it evaluates it.

@@ -85,7 +85,7 @@ namespace flotsam::continuum
     double pressure_drop;     // inlet average minus outlet [Pa]
     double medium_mass;       // [kg], per unit depth in 2D [kg/m]
     double mean_speed_medium; // eps_m-weighted mean |u_m| [m/s]
-    double bed_height;        // width-averaged eps_m falls below half packed [m]
+    double bed_height;        // width-averaged eps_m below half packed above it [m]
     double eps_m_min, eps_m_max;
   };
 
