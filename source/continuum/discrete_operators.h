@@ -238,8 +238,9 @@ namespace flotsam::continuum::internal
   // matters: it bounds neither the CFL step nor the outer iterations. It is
   // defined there only through the dilute-limit regularisation of its
   // momentum equation, and in the freeboard it swung by 0.5 m/s between
-  // outer iterations where eps_m was 1e-13, failing the velocity test of
-  // 30 % of the steps that needed a further iteration.
+  // outer iterations where eps_m was 1e-13: in a trace of case 4 such nodes
+  // held the largest change in 428 of the 761 iterations that failed the
+  // velocity test (doc/performance.md).
   constexpr double medium_presence_limit = 1e-4;
 } // namespace flotsam::continuum::internal
 
