@@ -614,18 +614,20 @@ namespace flotsam::continuum
           }
         // Per node, over the ghosts too (each is another rank's owned
         // value, so the maxima over all ranks are those of the owned
-        // nodes): the medium velocity counts only where there is medium.
+        // nodes): the medium velocity counts only where there is medium
+        // after this iteration, the fraction the next one transports; where
+        // the medium has just left, its change is bounded by the eps_m test.
         {
           const double *e_l = local_values(eps_m), *u_l = local_values(u),
                        *u_prev_l = local_values(previous_u);
-          for (unsigned int k = 0; k < node_velocity_lids.size(); ++k)
+          for (unsigned int node = 0; node < node_velocity_lids.size(); ++node)
             for (unsigned int c = 0; c < 2 * dim; ++c)
               {
-                const double value = u_l[node_velocity_lids[k][c]];
+                const double value = u_l[node_velocity_lids[node][c]];
                 finite = finite && std::isfinite(value);
-                if (c >= dim && e_l[k] < internal::medium_presence_limit)
+                if (c >= dim && e_l[node] < internal::medium_presence_limit)
                   continue;
-                d_u   = std::max(d_u, std::abs(value - u_prev_l[node_velocity_lids[k][c]]));
+                d_u   = std::max(d_u, std::abs(value - u_prev_l[node_velocity_lids[node][c]]));
                 u_max = std::max(u_max, std::abs(value));
               }
         }
@@ -780,14 +782,17 @@ namespace flotsam::continuum
     result.mean_speed_medium = eps_volume > 0. ? eps_speed / eps_volume : 0.;
     result.pressure_drop     = inlet_p / inlet_area - prm.outlet_pressure;
 
-    // Bed surface: the top of the highest bin at or above half the packed
-    // value, interpolated linearly between bin centres. Searched from the
-    // top: heavy particles piled on the distributor leave little room for
-    // the medium there (eps_m 0.1 over the bottom bin in case 1 at 24.8 s),
-    // and a search from the bottom then put the surface at zero.
+    // Bed surface: where the width-averaged eps_m crosses half the packed
+    // value above the highest bin at or above it, interpolated linearly
+    // between bin centres (the domain's top if no non-empty bin lies above
+    // that one). Searched from the top: heavy particles piled on the
+    // distributor leave little room for the medium there (eps_m 0.1 over
+    // the bottom bin in case 1 at 24.8 s), and a search from the bottom then
+    // put the surface at zero.
     const double threshold = 0.5 * prm.medium.packing_fraction;
     result.bed_height      = 0.;
-    double above           = 0.; // the mean of the next non-empty bin up
+    bool   any_above       = false; // a non-empty bin above the current one
+    double above           = 0.;    // its mean
     double y_above         = geometry.height;
     for (unsigned int b = n_bins; b-- > 0;)
       {
@@ -799,13 +804,14 @@ namespace flotsam::continuum
         if (mean >= threshold)
           {
             result.bed_height =
-              b + 1 == n_bins ?
-                geometry.height :
-                y + (y_above - y) * (mean - threshold) / std::max(mean - above, 1e-300);
+              any_above ?
+                y + (y_above - y) * (mean - threshold) / std::max(mean - above, 1e-300) :
+                geometry.height;
             break;
           }
-        above   = mean;
-        y_above = y;
+        any_above = true;
+        above     = mean;
+        y_above   = y;
       }
 
     // Pressure at the bottom centre: the cell owning it evaluates it.

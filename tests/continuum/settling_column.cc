@@ -1,5 +1,8 @@
-// Settling column (doc/verification.md): medium at eps_m = 0.3 released in
-// still gas (no inflow) settles into a packed bed. Checked: eps_m stays in
+// Settling column (doc/verification.md): medium at eps_m = 0.35 released in
+// still gas (no inflow) settles into a packed bed. The suspension is denser
+// than half the packed fraction, the bed_height threshold, so the printed
+// surface is the suspension's top until it meets the packed layer (at 0.3,
+// the threshold itself, rounding decided which of the two was found). Checked: eps_m stays in
 // [0, eps_max + 0.02] at every step, the medium mass is conserved to 1e-10
 // relative, and the packed height equals initial mass / (rho_m eps_max W)
 // within one cell. The MPI variant gives the same output on 2 ranks.
@@ -28,7 +31,7 @@ main(int argc, char **argv)
     end
     subsection medium
       set initial bed height      = 0.1
-      set initial volume fraction = 0.3
+      set initial volume fraction = 0.35
       set initial perturbation    = 0
     end
   )");
