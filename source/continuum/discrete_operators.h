@@ -233,6 +233,15 @@ namespace flotsam::continuum::internal
   // gives vanishes, so the empty freeboard gets neither infinite Theta nor
   // viscosity.
   constexpr double kinetic_theory_dilute_limit = 1e-4;
+
+  // Below this medium fraction the medium velocity transports nothing that
+  // matters: it bounds neither the CFL step nor the outer iterations. It is
+  // defined there only through the dilute-limit regularisation of its
+  // momentum equation, and in the freeboard it swung by 0.5 m/s between
+  // outer iterations where eps_m was 1e-13: in a trace of case 4 such nodes
+  // held the largest change in 428 of the 761 iterations that failed the
+  // velocity test (doc/performance.md).
+  constexpr double medium_presence_limit = 1e-4;
 } // namespace flotsam::continuum::internal
 
 #endif

@@ -24,6 +24,8 @@
 #include <flotsam/continuum/two_fluid_solver.h>
 #include <flotsam/core/input_error.h>
 
+#include "discrete_operators.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
@@ -527,7 +529,7 @@ namespace flotsam::continuum
                 cell->vertex_dof_index(v, 0))];
               // Where there is no medium, its velocity transports nothing.
               const bool medium_present =
-                eps_m(cell->vertex_dof_index(v, 0)) > 1e-4;
+                eps_m(cell->vertex_dof_index(v, 0)) > internal::medium_presence_limit;
               for (unsigned int phase = 0; phase < (medium_present ? 2u : 1u); ++phase)
                 {
                   double s2 = 0.;
@@ -610,12 +612,25 @@ namespace flotsam::continuum
             d_theta   = std::max(d_theta, std::abs(theta(i) - previous_theta(i)));
             theta_max = std::max(theta_max, double(theta(i)));
           }
-        for (const auto i : owned_v)
-          {
-            finite = finite && std::isfinite(u(i));
-            d_u    = std::max(d_u, std::abs(u(i) - previous_u(i)));
-            u_max  = std::max(u_max, std::abs(u(i)));
-          }
+        // Per node, over the ghosts too (each is another rank's owned
+        // value, so the maxima over all ranks are those of the owned
+        // nodes): the medium velocity counts only where there is medium
+        // after this iteration, the fraction the next one transports; where
+        // the medium has just left, its change is bounded by the eps_m test.
+        {
+          const double *e_l = local_values(eps_m), *u_l = local_values(u),
+                       *u_prev_l = local_values(previous_u);
+          for (unsigned int node = 0; node < node_velocity_lids.size(); ++node)
+            for (unsigned int c = 0; c < 2 * dim; ++c)
+              {
+                const double value = u_l[node_velocity_lids[node][c]];
+                finite = finite && std::isfinite(value);
+                if (c >= dim && e_l[node] < internal::medium_presence_limit)
+                  continue;
+                d_u   = std::max(d_u, std::abs(value - u_prev_l[node_velocity_lids[node][c]]));
+                u_max = std::max(u_max, std::abs(value));
+              }
+        }
         finite  = Utilities::MPI::min(finite ? 1 : 0, comm) == 1;
         eps_min = Utilities::MPI::min(eps_min, comm);
         eps_max = Utilities::MPI::max(eps_max, comm);
@@ -767,29 +782,36 @@ namespace flotsam::continuum
     result.mean_speed_medium = eps_volume > 0. ? eps_speed / eps_volume : 0.;
     result.pressure_drop     = inlet_p / inlet_area - prm.outlet_pressure;
 
-    // Bed surface: first bin (from the bottom) below half the packed value,
-    // interpolated linearly between bin centres.
+    // Bed surface: where the width-averaged eps_m crosses half the packed
+    // value above the highest bin at or above it, interpolated linearly
+    // between bin centres (the domain's top if no non-empty bin lies above
+    // that one). Searched from the top: heavy particles piled on the
+    // distributor leave little room for the medium there (eps_m 0.1 over
+    // the bottom bin in case 1 at 24.8 s), and a search from the bottom then
+    // put the surface at zero.
     const double threshold = 0.5 * prm.medium.packing_fraction;
     result.bed_height      = 0.;
-    double previous        = bin_volume[0] > 0. ? bin_eps[0] / bin_volume[0] : 0.;
-    for (unsigned int b = 0; b < n_bins; ++b)
+    bool   any_above       = false; // a non-empty bin above the current one
+    double above           = 0.;    // its mean
+    double y_above         = geometry.height;
+    for (unsigned int b = n_bins; b-- > 0;)
       {
         // Coarse cells leave bins between their quadrature points empty.
         if (bin_volume[b] == 0.)
           continue;
         const double mean = bin_eps[b] / bin_volume[b];
         const double y    = (b + 0.5) * geometry.height / n_bins;
-        if (mean < threshold)
+        if (mean >= threshold)
           {
-            if (b == 0)
-              result.bed_height = 0.;
-            else
-              result.bed_height =
-                y - geometry.height / n_bins * (threshold - mean) /
-                      std::max(previous - mean, 1e-300);
+            result.bed_height =
+              any_above ?
+                y + (y_above - y) * (mean - threshold) / std::max(mean - above, 1e-300) :
+                geometry.height;
             break;
           }
-        previous = mean;
+        any_above = true;
+        above     = mean;
+        y_above   = y;
       }
 
     // Pressure at the bottom centre: the cell owning it evaluates it.
