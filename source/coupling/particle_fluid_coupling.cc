@@ -428,12 +428,20 @@ namespace flotsam::coupling
     span_of_last_cycle = span;
     averages.clear();
     forces_of_last_cycle.clear();
-    for (auto it = records.begin(); it != records.end();)
+    // In the order of the ids, not of the hash table: the deposit sums the
+    // averages in this order, and a resumed run must sum as the
+    // uninterrupted one did.
+    ids_in_order.clear();
+    for (const auto &r : records)
+      ids_in_order.push_back(r.first);
+    std::sort(ids_in_order.begin(), ids_in_order.end());
+    for (const auto id : ids_in_order)
       {
-        const auto &s = it->second.sums;
+        const auto  it = records.find(id);
+        const auto &s  = it->second.sums;
         if (s.n_samples == 0 || s.time == 0.) // the particle left this rank
           {
-            it = records.erase(it);
+            records.erase(it);
             continue;
           }
         // The coefficients are means over the samples on this rank, with
@@ -445,10 +453,9 @@ namespace flotsam::coupling
                             presence * w * s.coefficient_gas,
                             presence * w * s.coefficient_medium, s.gas_impulse,
                             s.medium_impulse});
-        forces_of_last_cycle[it->first] = {s.density_class, s.gas_impulse / s.time,
-                                           s.medium_impulse / s.time,
-                                           s.pressure_impulse / s.time, presence};
-        ++it;
+        forces_of_last_cycle[id] = {s.density_class, s.gas_impulse / s.time,
+                                    s.medium_impulse / s.time,
+                                    s.pressure_impulse / s.time, presence};
       }
     drag_of_local_particle.clear();
   }

@@ -418,9 +418,10 @@ namespace flotsam::dem
   {
     if (handler_in_sync)
       return;
-    unsigned int i = 0;
-    for (auto p = handler->begin(); p != handler->end(); ++p, ++i)
+    unsigned int k = 0;
+    for (auto p = handler->begin(); p != handler->end(); ++p, ++k)
       {
+        const unsigned int i = array_index_of_handler_position[k];
         p->set_location(x[i]);
         auto props = p->get_properties();
         for (unsigned int d = 0; d < dim; ++d)
@@ -471,43 +472,53 @@ namespace flotsam::dem
   DEMSolver<dim>::load_arrays_from_handler()
   {
     n_local_particles = handler->n_locally_owned_particles();
-    x.clear();
-    v.clear();
-    omega.clear();
-    radius.clear();
-    mass.clear();
-    cls.clear();
-    id.clear();
-    force.clear();
-    torque.clear();
+    const unsigned int n = n_local_particles;
+    // The arrays in the order of the ids, not of the handler, whose order
+    // follows the history of its re-sorts: sums over the particles (the
+    // deposit onto the fields, the diagnostics) are then the same whenever
+    // the lists were last rebuilt, and a checkpoint, which rebuilds them,
+    // does not change the run.
+    std::vector<std::pair<unsigned long long, unsigned int>> by_id;
+    by_id.reserve(n);
+    unsigned int k = 0;
+    for (auto p = handler->begin(); p != handler->end(); ++p, ++k)
+      by_id.emplace_back(p->get_id(), k);
+    std::sort(by_id.begin(), by_id.end());
+    array_index_of_handler_position.resize(n);
+    for (unsigned int i = 0; i < n; ++i)
+      array_index_of_handler_position[by_id[i].second] = i;
+
+    x.resize(n);
+    v.resize(n);
+    omega.resize(n);
+    radius.resize(n);
+    mass.resize(n);
+    cls.resize(n);
+    id.resize(n);
+    force.resize(n);
+    torque.resize(n);
     constexpr unsigned int nr = RotationVector<dim>::dimension;
-    const auto             load = [&](const auto &p) {
-      const auto props = p->get_properties();
-      x.push_back(p->get_location());
-      Tensor<1, dim>      vi;
-      RotationVector<dim> wi, ti;
-      Tensor<1, dim>      fi;
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          vi[d] = props[property::velocity_x + d];
-          fi[d] = props[property::force_x + d];
-        }
-      for (unsigned int d = 0; d < nr; ++d)
-        {
-          wi[d] = props[property::angular_velocity_z + 1 - nr + d];
-          ti[d] = props[property::torque_z + 1 - nr + d];
-        }
-      v.push_back(vi);
-      omega.push_back(wi);
-      radius.push_back(0.5 * props[property::diameter]);
-      cls.push_back(static_cast<unsigned int>(props[property::density_class]));
-      id.push_back(p->get_id());
-      mass.push_back(class_mass[cls.back()]);
-      force.push_back(fi);
-      torque.push_back(ti);
-    };
-    for (auto p = handler->begin(); p != handler->end(); ++p)
-      load(p);
+    k                         = 0;
+    for (auto p = handler->begin(); p != handler->end(); ++p, ++k)
+      {
+        const unsigned int i     = array_index_of_handler_position[k];
+        const auto         props = p->get_properties();
+        x[i]                     = p->get_location();
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            v[i][d]     = props[property::velocity_x + d];
+            force[i][d] = props[property::force_x + d];
+          }
+        for (unsigned int d = 0; d < nr; ++d)
+          {
+            omega[i][d]  = props[property::angular_velocity_z + 1 - nr + d];
+            torque[i][d] = props[property::torque_z + 1 - nr + d];
+          }
+        radius[i] = 0.5 * props[property::diameter];
+        cls[i]    = static_cast<unsigned int>(props[property::density_class]);
+        id[i]     = p->get_id();
+        mass[i]   = class_mass[cls[i]];
+      }
   }
 
   template <int dim>
@@ -521,10 +532,18 @@ namespace flotsam::dem
     exchange_ghosts();
 
     std::vector<std::vector<unsigned int>> in_cell(tria.n_active_cells());
+    // Per array index: the cell and the properties in the handler.
+    std::vector<unsigned int>  cell_of(n_local_particles);
+    std::vector<const double *> properties_of(n_local_particles);
     {
-      unsigned int i = 0;
-      for (auto p = handler->begin(); p != handler->end(); ++p, ++i)
-        in_cell[p->get_surrounding_cell()->active_cell_index()].push_back(i);
+      unsigned int k = 0;
+      for (auto p = handler->begin(); p != handler->end(); ++p, ++k)
+        {
+          const unsigned int i = array_index_of_handler_position[k];
+          cell_of[i]           = p->get_surrounding_cell()->active_cell_index();
+          properties_of[i]     = p->get_properties().data();
+          in_cell[cell_of[i]].push_back(i);
+        }
       for (unsigned int g = 0; g < ghost_cell.size(); ++g)
         in_cell[ghost_cell[g]].push_back(n_local_particles + g);
     }
@@ -534,13 +553,12 @@ namespace flotsam::dem
     neighbour_elongation.clear();
     wall_elongation.assign(n_local_particles, {});
     std::vector<unsigned int> candidates;
-    unsigned int              i = 0;
     std::vector<std::pair<unsigned long long, Tensor<1, dim>>> history;
-    for (auto p = handler->begin(); p != handler->end(); ++p, ++i)
+    for (unsigned int i = 0; i < n_local_particles; ++i)
       {
-        const unsigned int c = p->get_surrounding_cell()->active_cell_index();
+        const unsigned int c = cell_of[i];
         // The history of the contacts that persist, carried in the properties.
-        const auto props = p->get_properties();
+        const double *const props = properties_of[i];
         history.clear();
         for (unsigned int s = 0; s < property::contact_history_slots<dim>; ++s)
           {
@@ -631,7 +649,11 @@ namespace flotsam::dem
       history_overflow_count = 0;
     handler->deserialize();
     handler_in_sync = true;
+    // The lists of the checkpoint's run, rebuilt: not a build of this run
+    // (the count is in the checkpoint, which must be the uninterrupted run's).
+    const unsigned int builds = build_count;
     reinit_after_mesh_change();
+    build_count = builds;
   }
 
   // deal.II 9.4 can drop a particle whose reference coordinates round to just
@@ -677,10 +699,11 @@ namespace flotsam::dem
     constexpr unsigned int nr = RotationVector<dim>::dimension;
     std::map<unsigned int, std::vector<double>> send;
     std::vector<unsigned int>                   ranks;
-    unsigned int                                i = 0;
-    for (auto p = handler->begin(); p != handler->end(); ++p, ++i)
+    unsigned int                                k = 0;
+    for (auto p = handler->begin(); p != handler->end(); ++p, ++k)
       {
-        const auto cell = p->get_surrounding_cell();
+        const unsigned int i    = array_index_of_handler_position[k];
+        const auto         cell = p->get_surrounding_cell();
         ranks.clear();
         for (const unsigned int n : cell_neighbourhood[cell->active_cell_index()])
           if (cell_owner[n] != me)

@@ -6,19 +6,16 @@
 // a gently fluidized bed and land in it at about 0.07 s, after the restart,
 // so the resumed part has contacts, rejected steps and the stiff landing.
 //
-// The uninterrupted run also writes a checkpoint at 0.05 s; writing one does
-// not change a run (the continuing run rebuilds its particle lists as the
-// resumed one does; its results equal those of a run without checkpoints to
-// all printed digits). The resumed run starts from the same state, field
-// norms and particle energy equal to 15 digits, but is not bitwise the same
-// afterwards: differences in the last bits (not traced; the coupling's
-// per-particle caches start empty) grow in the particles' chaotic motion.
-// Measured serially: 3e-10 relative at most over all rows here, 1.2e-9 after
-// 0.05 s in the demo. Checked, on every row of timeseries.csv,
-// continuum_steps.csv, layers.csv and separation.csv (the last two averaged
-// over 0.03-0.1 s, across the restart, so the statistics carried by the
-// checkpoint are checked too): agreement to 1e-7 relative (1e-12 absolute for values near
-// zero); the same rows; the snapshot records continued, not restarted.
+// The uninterrupted run also writes a checkpoint at 0.05 s. On one rank
+// the resumed run is the uninterrupted one to the last bit
+// (app/restart_bitwise shows it on a bubbling bed); on two, the resumed
+// mesh's partition orders the sums over the ranks differently, and
+// round-off differences grow in the particles' motion. Checked, on every
+// row of timeseries.csv, continuum_steps.csv, layers.csv and separation.csv
+// (the last two averaged over 0.03-0.1 s, across the restart, so the
+// statistics carried by the checkpoint are checked too): agreement to 1e-7
+// relative (1e-12 absolute for values near zero); the same rows; the
+// snapshot records continued, not restarted.
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>

@@ -8,9 +8,10 @@
 // Each stopped run writes a checkpoint and reports that it did not finish
 // (run_simulation returns false; the application exits with status 4);
 // the resumed one runs to the end.
-// Checked: the stops and the finishes, and every row of timeseries.csv and
-// continuum_steps.csv against the uninterrupted run to 1e-7 relative (as
-// app/restart: round-off differences grow in the particles' motion).
+// Checked: the stops and the finishes, and that timeseries.csv and
+// continuum_steps.csv are the bytes of the uninterrupted run, which wrote
+// no checkpoint: a checkpoint, written at whatever step the stop came,
+// does not change a run (doc/running.md "Checkpoints and resuming").
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -23,6 +24,8 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 namespace
@@ -58,13 +61,19 @@ namespace
   void
   compare(const std::string &what, const std::string &directory)
   {
-    for (const char *file : {"timeseries.csv", "continuum_steps.csv"})
-      test::check_below(what + ", " + file + ": largest relative difference to the "
-                                               "uninterrupted run",
-                        test::largest_relative_difference(
-                          test::read_rows("stop-whole/" + std::string(file)),
-                          test::read_rows(directory + "/" + file)),
-                        1e-7);
+    const auto contents = [](const std::string &file) {
+      std::ifstream in(file, std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in),
+                         std::istreambuf_iterator<char>());
+    };
+    for (const std::string file : {"timeseries.csv", "continuum_steps.csv"})
+      {
+        const std::string whole = contents("stop-whole/" + file),
+                          parts = contents(directory + "/" + file);
+        test::check_relative(what + ", " + file +
+                               ": the bytes of the uninterrupted run (1 = yes)",
+                             !whole.empty() && whole == parts ? 1. : 0., 1., 0., 1);
+      }
   }
 } // namespace
 

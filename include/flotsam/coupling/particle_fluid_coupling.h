@@ -13,6 +13,7 @@
 #include <flotsam/dem/dem_solver.h>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <unordered_map>
 #include <vector>
@@ -127,7 +128,7 @@ namespace flotsam::coupling
       typename continuum::TwoFluidSolver<dim>::ParticleSources &sources);
 
     // Per local particle (by id): the averaged forces of the last sub-cycle.
-    const std::unordered_map<unsigned long long, ParticleFluidForces<dim>> &
+    const std::map<unsigned long long, ParticleFluidForces<dim>> &
     particle_forces() const
     {
       return forces_of_last_cycle;
@@ -276,7 +277,10 @@ namespace flotsam::coupling
     // The length of the last sub-cycle (0 for the instantaneous deposit at
     // the start) [s].
     double span_of_last_cycle = 0.;
-    std::unordered_map<unsigned long long, ParticleFluidForces<dim>> forces_of_last_cycle;
+    // Ordered by id, as are the sums over it: a hash table's order depends
+    // on its history, which a resumed run does not share.
+    std::map<unsigned long long, ParticleFluidForces<dim>> forces_of_last_cycle;
+    std::vector<unsigned long long>                        ids_in_order;
     std::unique_ptr<dealii::GridTools::Cache<dim, dim>> grid_cache;
     // Hanging nodes of the scalar and velocity layouts.
     std::unique_ptr<dealii::AffineConstraints<double>> hanging_s, hanging_v;

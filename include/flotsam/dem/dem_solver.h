@@ -335,6 +335,9 @@ namespace flotsam::dem
     std::vector<Tensor<1, dim>>       force;  // local only
     std::vector<RotationVector<dim>>  torque; // local only
     std::vector<Point<dim>>           x_at_build;
+    // The arrays hold the local particles in the order of their ids; the
+    // k-th particle of the handler is at this index.
+    std::vector<unsigned int> array_index_of_handler_position;
 
     // Neighbour lists (CSR), each row sorted by partner id so that forces
     // sum in the same order whatever the partition.

@@ -1,0 +1,170 @@
+// A resumed run is the same run, to the last bit, on one rank
+// (doc/running.md "Checkpoints and resuming"): the demo's bubbling bed
+// (20 mm cells, 500 particles of 6.7 mm in five density classes, Theta from
+// the PDE, Johnson-Jackson walls) from rest to 0.2 s with a checkpoint at
+// 0.1 s, against the same run stopped at 0.1 s and resumed from that
+// checkpoint. The bed is chaotic: before the coupling summed the particles
+// in the order of their ids (it summed them in hash-table order, which a
+// resumed run does not share), the first row after the resume already
+// differed in the 8th digit, and the runs parted after a few tenths of a
+// second.
+//
+// Checked: every CSV the run writes is the same file byte for byte (every
+// column of every row), and so are the final checkpoints, whose mesh data
+// hold every field and particle property in binary and whose state holds
+// the counters, the time-step control and the statistics at full precision.
+// And writing a checkpoint does not change a run (it re-sorts the
+// particles, which once changed the order of the sums over them): the CSVs
+// of the run equal those of one without the checkpoint at 0.1 s, as they
+// must for a stop by SIGTERM or the wall-time limit, which the uninterrupted
+// run does not share.
+// That the bed is stirred (a mean medium speed above 1 cm/s at the end)
+// makes the test one that the chaos could fail.
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <flotsam/simulation/simulation.h>
+
+#include "../coupling/coupling_test_tools.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+namespace
+{
+  const std::string demo_bed = R"(
+    subsection simulation
+      set dimension            = 2
+      set output interval      = 0.1
+      set diagnostics interval = 0.01
+      set progress interval    = 0
+      set overwrite output     = true
+      set timer summary        = false
+    end
+    subsection time stepping
+      set initial time step       = 1e-4
+      set minimum time step       = 1e-7
+      set maximum time step       = 1e-3
+      set cfl                     = 0.3
+      set dem steps per collision = 20
+    end
+    subsection geometry
+      set width  = 0.5
+      set height = 0.8
+      set cells  = 25, 40
+    end
+    subsection gas
+      set density                    = 1.205
+      set viscosity                  = 1.8e-5
+      set inlet superficial velocity = 0.1
+      set outlet pressure            = 0
+    end
+    subsection medium
+      set diameter                     = 2e-4
+      set density                      = 4200
+      set initial bed height           = 0.3
+      set initial volume fraction      = 0.6
+      set packed volume fraction       = 0.6
+      set restitution coefficient      = 0.9
+      set angle of internal friction   = 30
+      set granular temperature model   = pde
+      set drag model                   = gidaspow
+      set wall model                   = johnson jackson
+      set specularity coefficient      = 0.05
+      set wall restitution coefficient = 0.2
+    end
+    subsection continuum
+      set linear solver tolerance = 1e-7
+    end
+    subsection particles
+      set diameter                   = 0.0067
+      set densities                  = 1400, 1700, 2000, 2300, 2700
+      set number per density         = 100
+      set random seed                = 1
+      set slab thickness             = 0
+      set normal stiffness           = 1e5
+      set tangential stiffness ratio = 0.2857142857
+      set restitution coefficient    = 0.9
+      set tangential damping ratio   = 0.5
+      set friction coefficient       = 0
+    end
+    subsection coupling
+      set enabled                       = true
+      set kernel radius                 = 2.5
+      set restitution coefficient       = 0.9
+      set friction coefficient          = 0.1
+      set segregation slope coefficient = 0
+    end
+    subsection diagnostics
+      set averaging start = 0.05
+      set averaging end   = 0.2
+    end
+  )";
+
+  void
+  run(const std::string &directory,
+      const double       end_time,
+      const bool         resume,
+      const double       checkpoint_interval)
+  {
+    dealii::ParameterHandler handler;
+    flotsam::Parameters::declare_parameters(handler);
+    handler.parse_input_from_string(demo_bed + R"(
+      subsection simulation
+        set output directory = )" + directory + R"(
+        set end time         = )" + std::to_string(end_time) + R"(
+        set resume           = )" + (resume ? "true" : "false") + R"(
+        set checkpoint interval = )" + std::to_string(checkpoint_interval) + R"(
+      end)");
+    flotsam::Parameters prm;
+    prm.parse_parameters(handler);
+    std::ostringstream log;
+    auto              *terminal = std::cout.rdbuf(log.rdbuf());
+    flotsam::run_simulation(prm, false);
+    std::cout.rdbuf(terminal);
+  }
+
+  std::string
+  contents(const std::filesystem::path &file)
+  {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  run("bitwise-whole", 0.2, false, 0.1);
+  run("bitwise-parts", 0.1, false, 0.1);
+  run("bitwise-parts", 0.2, true, 0.1);
+  run("bitwise-plain", 0.2, false, 0.);
+
+  const std::filesystem::path whole("bitwise-whole"), parts("bitwise-parts"),
+    plain("bitwise-plain");
+  const auto same = [](const std::filesystem::path &a, const std::filesystem::path &b) {
+    const std::string x = contents(a), y = contents(b);
+    return !x.empty() && x == y ? 1. : 0.;
+  };
+  for (const std::string file :
+       {"timeseries.csv", "continuum_steps.csv", "budget.csv", "layers.csv",
+        "separation.csv", "checkpoint/state", "checkpoint/mesh_fixed.data",
+        "checkpoint/mesh_variable.data"})
+    test::check_relative(file + ": written, and the same bytes resumed and "
+                                "uninterrupted (1 = yes)",
+                         same(whole / file, parts / file), 1., 0., 1);
+  for (const std::string file :
+       {"timeseries.csv", "continuum_steps.csv", "budget.csv", "layers.csv",
+        "separation.csv"})
+    test::check_relative(file + ": the same bytes with and without the checkpoint "
+                                "at 0.1 s (1 = yes)",
+                         same(whole / file, plain / file), 1., 0., 1);
+  const auto rows = test::read_rows("bitwise-whole/timeseries.csv");
+  test::check_relative("timeseries.csv rows (0, 0.01, ..., 0.2 s)", rows.size(), 21, 0., 3);
+  test::check_above("mean medium speed at 0.2 s [m/s] (the bed is stirred)",
+                    rows.back().at("mean_speed_medium"), 0.01, 2);
+  return test::exit_code();
+}
