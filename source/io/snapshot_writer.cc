@@ -5,6 +5,8 @@
 
 #include <deal.II/distributed/tria.h>
 
+#include <deal.II/grid/reference_cell.h>
+
 #include <deal.II/lac/vector.h>
 
 #include <deal.II/numerics/data_out.h>
@@ -15,9 +17,17 @@
 #include <flotsam/io/snapshot_writer.h>
 
 #include <flotsam/core/input_error.h>
+#include <flotsam/core/root_rank.h>
+
+#include <boost/archive/text_iarchive.hpp>
+#include <boost/archive/text_oarchive.hpp>
+#include <boost/serialization/map.hpp>
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/vector.hpp>
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <iomanip>
@@ -95,6 +105,205 @@ namespace flotsam::io
 
       std::vector<DataOutBase::Patch<0, dim>> patches;
     };
+
+    // The cell-wise fields of a snapshot (the others are nodal).
+    const std::vector<std::string> cell_field_names = {"particles_per_cell", "eps_p_cellwise",
+                                                       "mpi_rank"};
+
+    // An XDMF file of a temporal collection of grids, replacing the old one
+    // whole, so that a reader never sees half a file.
+    void
+    write_xdmf_collection(const std::string &target,
+                          const std::string &collection,
+                          const std::string &grids)
+    {
+      {
+        std::ofstream out(target + ".new");
+        out << "<?xml version=\"1.0\" ?>\n"
+            << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+            << "<Xdmf Version=\"2.0\">\n  <Domain>\n"
+            << "    <Grid Name=\"" << collection
+            << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
+            << grids << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+        if (!out)
+          throw RunError("cannot write '" + target + ".new'");
+      }
+      std::filesystem::rename(target + ".new", target);
+    }
+
+    // The fields of a snapshot in HDF5 (field_hdf5_datasets): gathered on
+    // rank 0 from each rank's vertices (shared ones once per rank) and
+    // cells, written compressed in single precision (the geometry and the
+    // connectivity exactly).
+    template <int dim>
+    void
+    write_field_file(const std::string                       &filename,
+                     const double                             time,
+                     const std::vector<std::vector<double>>  &values_of_rank,
+                     const std::vector<std::vector<unsigned>> &cells_of_rank,
+                     const std::vector<std::pair<std::string, unsigned int>> &node_sets,
+                     const std::vector<std::string>                          &cell_sets)
+    {
+      constexpr unsigned int vertices_per_cell = 1u << dim;
+      // Per rank: the number of nodes, their coordinates, each node set,
+      // each cell set (values_of_rank); the cells by local node (cells_of_rank).
+      unsigned long long n_nodes = 0, n_cells = 0;
+      for (unsigned int r = 0; r < values_of_rank.size(); ++r)
+        {
+          n_nodes += static_cast<unsigned long long>(values_of_rank[r][0]);
+          n_cells += cells_of_rank[r].size() / vertices_per_cell;
+        }
+      std::vector<double>       nodes;
+      std::vector<unsigned int> cells;
+      std::vector<std::vector<float>> node_values(node_sets.size()), cell_values(cell_sets.size());
+      unsigned long long offset = 0;
+      for (unsigned int r = 0; r < values_of_rank.size(); ++r)
+        {
+          const auto        &v = values_of_rank[r];
+          const unsigned int n = static_cast<unsigned int>(v[0]);
+          const unsigned int c = cells_of_rank[r].size() / vertices_per_cell;
+          std::size_t        k = 1;
+          nodes.insert(nodes.end(), v.begin() + k, v.begin() + k + n * dim);
+          k += n * dim;
+          for (unsigned int s = 0; s < node_sets.size(); ++s)
+            {
+              const unsigned int size = n * node_sets[s].second;
+              node_values[s].insert(node_values[s].end(), v.begin() + k, v.begin() + k + size);
+              k += size;
+            }
+          for (unsigned int s = 0; s < cell_sets.size(); ++s)
+            {
+              cell_values[s].insert(cell_values[s].end(), v.begin() + k, v.begin() + k + c);
+              k += c;
+            }
+          for (const unsigned int local : cells_of_rank[r])
+            cells.push_back(static_cast<unsigned int>(offset + local));
+          offset += n;
+        }
+
+      const hid_t file = H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+      if (file < 0)
+        throw RunError("cannot write '" + filename + "'");
+      bool       written  = true;
+      const bool compress = H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0;
+      const auto dataset  = [&](const std::string &name, const hid_t memory_type,
+                               const hid_t file_type, const void *data,
+                               const hsize_t rows, const hsize_t columns) {
+        const hsize_t dims[2]  = {rows, columns};
+        const int     rank     = 2;
+        const hid_t   space    = H5Screate_simple(rank, dims, nullptr);
+        const hid_t   creation = H5Pcreate(H5P_DATASET_CREATE);
+        if (compress && rows > 0)
+          {
+            // Chunks of at most 2^16 rows; shuffling the bytes first lets
+            // deflate find the repeated exponents of neighbouring values.
+            const hsize_t chunk[2] = {std::min<hsize_t>(rows, 65536), columns};
+            H5Pset_chunk(creation, rank, chunk);
+            H5Pset_shuffle(creation);
+            H5Pset_deflate(creation, 6);
+          }
+        const hid_t set =
+          H5Dcreate2(file, name.c_str(), file_type, space, H5P_DEFAULT, creation, H5P_DEFAULT);
+        written = written && set >= 0 &&
+                  (rows == 0 || H5Dwrite(set, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0);
+        if (set >= 0)
+          H5Dclose(set);
+        H5Pclose(creation);
+        H5Sclose(space);
+      };
+      dataset("nodes", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, nodes.data(), n_nodes, dim);
+      dataset("cells", H5T_NATIVE_UINT, H5T_STD_U32LE, cells.data(), n_cells, vertices_per_cell);
+      for (unsigned int s = 0; s < node_sets.size(); ++s)
+        dataset(node_sets[s].first, H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, node_values[s].data(),
+                n_nodes, node_sets[s].second);
+      for (unsigned int s = 0; s < cell_sets.size(); ++s)
+        dataset(cell_sets[s], H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, cell_values[s].data(), n_cells, 1);
+      {
+        const hid_t space = H5Screate(H5S_SCALAR);
+        const hid_t a =
+          H5Acreate2(file, "time", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+        written = written && a >= 0 && H5Awrite(a, H5T_NATIVE_DOUBLE, &time) >= 0;
+        if (a >= 0)
+          H5Aclose(a);
+        H5Sclose(space);
+      }
+      written = H5Fclose(file) >= 0 && written;
+      if (!written)
+        throw RunError("could not write '" + filename + "' (disk full?)");
+    }
+
+    // The XDMF grid of one field snapshot, from the file itself (so that
+    // its dimensions and types are those written).
+    template <int dim>
+    std::string
+    field_grid(const std::string &directory, const std::string &h5, const double time)
+    {
+      const std::string filename = directory + "/" + h5;
+      const hid_t       file     = H5Fopen(filename.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      if (file < 0)
+        throw RunError("cannot read '" + filename + "' to write solution.xdmf");
+      struct Set
+      {
+        std::string name;
+        hsize_t     rows = 0, columns = 1;
+        bool        integer = false;
+        std::size_t bytes   = 0;
+      };
+      std::vector<Set> sets;
+      H5Literate(
+        file, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+        [](hid_t group, const char *name, const H5L_info_t *, void *data) -> herr_t {
+          const hid_t set = H5Dopen2(group, name, H5P_DEFAULT);
+          if (set < 0)
+            return 0;
+          const hid_t space = H5Dget_space(set), type = H5Dget_type(set);
+          hsize_t     dims[2] = {0, 1};
+          H5Sget_simple_extent_dims(space, dims, nullptr);
+          static_cast<std::vector<Set> *>(data)->push_back(
+            {name, dims[0], dims[1], H5Tget_class(type) == H5T_INTEGER, H5Tget_size(type)});
+          H5Tclose(type);
+          H5Sclose(space);
+          H5Dclose(set);
+          return 0;
+        },
+        &sets);
+      H5Fclose(file);
+      const auto find = [&](const std::string &name) -> const Set & {
+        for (const auto &s : sets)
+          if (s.name == name)
+            return s;
+        throw RunError("'" + filename + "' has no dataset '" + name + "'");
+      };
+      const Set &nodes = find("nodes"), &cells = find("cells");
+      const auto item  = [&](const Set &s) {
+        std::ostringstream x;
+        x << "          <DataItem Dimensions=\"" << s.rows << ' ' << s.columns
+          << "\" NumberType=\"" << (s.integer ? "UInt" : "Float") << "\" Precision=\"" << s.bytes
+          << "\" Format=\"HDF\">\n            " << h5 << ":/" << s.name
+          << "\n          </DataItem>\n";
+        return x.str();
+      };
+      std::ostringstream grid;
+      grid << std::setprecision(12) << "      <Grid Name=\"mesh\" GridType=\"Uniform\">\n"
+           << "        <Time Value=\"" << time << "\"/>\n"
+           << "        <Geometry GeometryType=\"" << (dim == 2 ? "XY" : "XYZ") << "\">\n"
+           << item(nodes) << "        </Geometry>\n"
+           << "        <Topology TopologyType=\"" << (dim == 2 ? "Quadrilateral" : "Hexahedron")
+           << "\" NumberOfElements=\"" << cells.rows << "\">\n"
+           << item(cells) << "        </Topology>\n";
+      for (const auto &s : sets)
+        if (s.name != "nodes" && s.name != "cells")
+          grid << "        <Attribute Name=\"" << s.name << "\" AttributeType=\""
+               << (s.columns > 1 ? "Vector" : "Scalar") << "\" Center=\""
+               << (std::find(cell_field_names.begin(), cell_field_names.end(), s.name) !=
+                       cell_field_names.end() ?
+                     "Cell" :
+                     "Node")
+               << "\">\n"
+               << item(s) << "        </Attribute>\n";
+      grid << "      </Grid>\n";
+      return grid.str();
+    }
   } // namespace
 
   template <int dim>
@@ -175,15 +384,75 @@ namespace flotsam::io
       }
     if (!hdf5)
       return;
-
+    // Each vertex once per rank (the nodal fields are continuous: a shared
+    // vertex has one value), the cell-wise fields per cell in the order of
+    // the patches, which is that of the locally owned cells.
     DataOutBase::DataOutFilter filter(
-      DataOutBase::DataOutFilterFlags(/*filter_duplicate_vertices=*/false,
+      DataOutBase::DataOutFilterFlags(/*filter_duplicate_vertices=*/true,
                                       /*xdmf_hdf5_output=*/true));
     data_out.write_filtered_data(filter);
-    const std::string h5 = "solution_" + Utilities::int_to_string(counter, 5) + ".h5";
-    data_out.write_hdf5_parallel(filter, directory + "/" + h5, comm);
-    xdmf_entries.push_back(data_out.create_xdmf_entry(filter, h5, time, comm));
-    data_out.write_xdmf_file(xdmf_entries, directory + "/solution.xdmf", comm);
+    std::vector<double> values{double(filter.n_nodes())}, coordinates;
+    filter.fill_node_data(coordinates);
+    values.insert(values.end(), coordinates.begin(), coordinates.end());
+    std::vector<std::pair<std::string, unsigned int>> node_sets;
+    for (unsigned int s = 0; s < filter.n_data_sets(); ++s)
+      {
+        const std::string name = filter.get_data_set_name(s);
+        if (std::find(cell_field_names.begin(), cell_field_names.end(), name) !=
+            cell_field_names.end())
+          continue;
+        const unsigned int components = filter.get_data_set_dim(s);
+        node_sets.emplace_back(name, components);
+        values.insert(values.end(), filter.get_data_set(s),
+                      filter.get_data_set(s) + filter.n_nodes() * components);
+      }
+    for (const Vector<float> *field : {&count, &eps_p, &rank})
+      for (const auto &cell : tria.active_cell_iterators())
+        if (cell->is_locally_owned())
+          values.push_back((*field)[cell->active_cell_index()]);
+    std::vector<unsigned int> cells;
+    filter.fill_cell_data(0, cells);
+    const auto all_values = Utilities::MPI::gather(comm, values, 0);
+    const auto all_cells  = Utilities::MPI::gather(comm, cells, 0);
+    on_root_rank(comm, [&] {
+      const std::string h5 = "solution_" + Utilities::int_to_string(counter, 5) + ".h5";
+      write_field_file<dim>(directory + "/" + h5, time, all_values, all_cells, node_sets,
+                            cell_field_names);
+      field_grids.resize(counter);
+      field_grids.push_back(field_grid<dim>(directory, h5, time));
+      write_field_xdmf();
+    });
+  }
+
+  template <int dim>
+  void
+  SnapshotWriter<dim>::write_field_xdmf() const
+  {
+    std::string grids;
+    for (const auto &grid : field_grids)
+      grids += grid;
+    write_xdmf_collection(directory + "/solution.xdmf", "CellTime", grids);
+  }
+
+  template <int dim>
+  template <class Archive>
+  void
+  SnapshotWriter<dim>::serialize(Archive &ar, const unsigned int version)
+  {
+    ar &counter &field_records &particle_records;
+    if (version == 0)
+      {
+        // A checkpoint from before the compressed field files (only
+        // loading sees one): deal.II's XDMF entries of its snapshots.
+        std::vector<XDMFEntry> entries;
+        ar &entries;
+        field_grids.clear();
+        for (const auto &entry : entries)
+          field_grids.push_back(
+            entry.get_xdmf_content(3, ReferenceCells::get_hypercube<dim>()));
+      }
+    else
+      ar &field_grids;
   }
 
   template <int dim>
@@ -294,21 +563,7 @@ namespace flotsam::io
             local.push_back(d < dim ? part[d] : 0.);
       }
     const auto all = Utilities::MPI::gather(comm, local, 0);
-    // Rank 0 writes; its failure is every rank's, so that none waits in the
-    // next collective for a rank that has thrown.
-    std::string failure;
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
-      try
-        {
-          write_particle_file(time, all);
-        }
-      catch (const RunError &e)
-        {
-          failure = e.what();
-        }
-    failure = Utilities::MPI::broadcast(comm, failure, 0);
-    if (!failure.empty())
-      throw RunError(failure);
+    on_root_rank(comm, [&] { write_particle_file(time, all); });
   }
 
   template <int dim>
@@ -364,11 +619,7 @@ namespace flotsam::io
     if (file < 0)
       throw RunError("cannot read '" + filename + "' to write particles.xdmf");
     std::ostringstream xdmf;
-    xdmf << std::setprecision(17) << "<?xml version=\"1.0\" ?>\n"
-         << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-         << "<Xdmf Version=\"2.0\">\n  <Domain>\n"
-         << "    <Grid Name=\"particles\" GridType=\"Collection\" "
-            "CollectionType=\"Temporal\">\n";
+    xdmf << std::setprecision(17);
     bool readable = true;
     // Dimensions, number type and precision of a dataset; empty if absent.
     const auto item = [&](const std::string &path) -> std::string {
@@ -427,16 +678,7 @@ namespace flotsam::io
     H5Fclose(file);
     if (!readable)
       throw RunError("'" + filename + "' has a snapshot that cannot be read");
-    xdmf << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-    // Replaced whole, so that a reader never sees half a file.
-    const std::string target = directory + "/particles.xdmf";
-    {
-      std::ofstream out(target + ".new");
-      out << xdmf.str();
-      if (!out)
-        throw RunError("cannot write '" + target + ".new'");
-    }
-    std::filesystem::rename(target + ".new", target);
+    write_xdmf_collection(directory + "/particles.xdmf", "particles", xdmf.str());
   }
 
   template <int dim>
@@ -462,4 +704,12 @@ namespace flotsam::io
 
   template class SnapshotWriter<2>;
   template class SnapshotWriter<3>;
+  template void
+  SnapshotWriter<2>::serialize(boost::archive::text_oarchive &, const unsigned int);
+  template void
+  SnapshotWriter<2>::serialize(boost::archive::text_iarchive &, const unsigned int);
+  template void
+  SnapshotWriter<3>::serialize(boost::archive::text_oarchive &, const unsigned int);
+  template void
+  SnapshotWriter<3>::serialize(boost::archive::text_iarchive &, const unsigned int);
 } // namespace flotsam::io

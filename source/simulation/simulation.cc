@@ -13,6 +13,7 @@
 #include <boost/serialization/vector.hpp>
 
 #include <flotsam/core/input_error.h>
+#include <flotsam/core/root_rank.h>
 #include <flotsam/core/version.h>
 #include <flotsam/io/run_log.h>
 #include <flotsam/simulation/mesh_adaptation.h>
@@ -342,20 +343,13 @@ namespace flotsam
         const fs::path folder =
           fs::path(prm.control.output_directory).lexically_normal().string() +
           ".dry-run-" + std::to_string(Utilities::MPI::broadcast(comm, ::getpid(), 0));
-        std::string failure;
-        if (root)
-          try
-            {
-              fs::remove_all(folder);
-              fs::create_directories(folder);
-            }
-          catch (const std::exception &e)
-            {
-              failure = e.what();
-            }
-        failure = Utilities::MPI::broadcast(comm, failure, 0);
-        if (!failure.empty())
-          throw RunError("--dry-run could not write a test snapshot: " + failure);
+        on_root_rank(
+          comm,
+          [&] {
+            fs::remove_all(folder);
+            fs::create_directories(folder);
+          },
+          "--dry-run could not write a test snapshot: ");
         auto kept = std::move(snapshots);
         snapshots =
           std::make_unique<io::SnapshotWriter<dim>>(folder.string(), prm.particles.slab_thickness,
@@ -379,7 +373,8 @@ namespace flotsam
     std::ostringstream line;
     line << std::setprecision(3) << "flotsam: dry run: " << count(n_snapshots_left)
          << " snapshots of " << bytes / 1e6 << " MB (" << n_snapshots_left * bytes / 1e9
-         << " GB in all), " << count(std::ceil(left / dem->time_step()))
+         << " GB in all; as the initial state's, whose compressed HDF5 is smaller than a "
+            "bubbling bed's, by 3 times in case 1), " << count(std::ceil(left / dem->time_step()))
          << " DEM steps of " << dem->time_step() << " s";
     if (continuum)
       line << ", at least " << count(std::ceil(left / prm.control.maximum_time_step))
@@ -406,27 +401,25 @@ namespace flotsam
   {
     // A resumed run may come from another file (a later end time, say):
     // its files replace the first ones, its screen continues the log.
-    std::string failure;
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
-      {
-        const std::filesystem::path dir(prm.control.output_directory);
-        for (const auto &[name, text] :
-             {std::make_pair("original.prm", &record.input_text),
-              std::make_pair("parameters.prm", &record.parameters_used)})
-          if (!text->empty())
-            {
-              std::ofstream file(dir / name);
-              file << *text;
-              if (!file)
-                failure = (dir / name).string();
-            }
-        if (record.log != nullptr &&
-            !record.log->open((dir / "log.txt").string(), prm.control.resume))
-          failure = (dir / "log.txt").string();
-      }
-    failure = Utilities::MPI::broadcast(comm, failure, 0);
-    if (!failure.empty())
-      throw RunError("cannot write '" + failure + "' (disk full, or no permission?)");
+    on_root_rank(comm, [&] {
+      const auto cannot_write = [](const std::filesystem::path &file) {
+        return RunError("cannot write '" + file.string() + "' (disk full, or no permission?)");
+      };
+      const std::filesystem::path dir(prm.control.output_directory);
+      for (const auto &[name, text] :
+           {std::make_pair("original.prm", &record.input_text),
+            std::make_pair("parameters.prm", &record.parameters_used)})
+        if (!text->empty())
+          {
+            std::ofstream file(dir / name);
+            file << *text;
+            if (!file)
+              throw cannot_write(dir / name);
+          }
+      if (record.log != nullptr &&
+          !record.log->open((dir / "log.txt").string(), prm.control.resume))
+        throw cannot_write(dir / "log.txt");
+    });
   }
 
   template <int dim>
@@ -450,32 +443,22 @@ namespace flotsam
                std::make_unique<io::CSVWriter>(file, columns, bytes_at_checkpoint) :
                std::make_unique<io::CSVWriter>(file, columns);
     };
-    std::string failure;
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
-      try
-        {
-          timeseries = open("timeseries.csv",
-                            diagnostics::timeseries_columns(prm.particles.densities),
-                            timeseries_bytes);
-          if (continuum)
-            budget_log = open("budget.csv",
-                              diagnostics::MomentumBudgetRecorder<dim>::columns(),
-                              budget_bytes);
-          if (continuum)
-            step_log = open("continuum_steps.csv",
-                            {"time", "dt", "nonlinear_iterations", "linear_iterations",
-                             "rejected_attempts", "clipped_mass_fraction"},
-                            step_log_bytes);
-          if (prm.control.resume)
-            snapshots->discard_snapshots_after_checkpoint();
-        }
-      catch (const RunError &e)
-        {
-          failure = e.what();
-        }
-    failure = Utilities::MPI::broadcast(comm, failure, 0);
-    if (!failure.empty())
-      throw RunError(failure);
+    on_root_rank(comm, [&] {
+      timeseries = open("timeseries.csv",
+                        diagnostics::timeseries_columns(prm.particles.densities),
+                        timeseries_bytes);
+      if (continuum)
+        budget_log = open("budget.csv",
+                          diagnostics::MomentumBudgetRecorder<dim>::columns(),
+                          budget_bytes);
+      if (continuum)
+        step_log = open("continuum_steps.csv",
+                        {"time", "dt", "nonlinear_iterations", "linear_iterations",
+                         "rejected_attempts", "clipped_mass_fraction"},
+                        step_log_bytes);
+      if (prm.control.resume)
+        snapshots->discard_snapshots_after_checkpoint();
+    });
   }
 
   // The outer (continuum) step: the proposal of the last step, bounded by

@@ -6,6 +6,10 @@
 
 #include <mpi.h>
 
+#include <boost/mpl/int.hpp>
+#include <boost/mpl/integral_c_tag.hpp>
+#include <boost/serialization/version.hpp>
+
 #include <array>
 #include <functional>
 #include <string>
@@ -24,7 +28,6 @@ namespace dealii
     template <int dim, int spacedim>
     class ParticleHandler;
   }
-  class XDMFEntry;
   template <int dim, int spacedim>
   class DataOut;
 } // namespace dealii
@@ -60,13 +63,11 @@ namespace flotsam::io
           const ParticleForceHook                            &fluid_forces = {});
 
     // The records of the snapshots written so far (pvd, xdmf, the counter),
-    // for a checkpoint.
+    // for a checkpoint (text archives; version 0: before the compressed
+    // field files).
     template <class Archive>
     void
-    serialize(Archive &ar, const unsigned int)
-    {
-      ar &counter &field_records &particle_records &xdmf_entries;
-    }
+    serialize(Archive &ar, unsigned int version);
 
     // After a resume: drops from particles.h5 the snapshots an interrupted
     // run wrote after its checkpoint; they are written again (rank 0).
@@ -102,14 +103,29 @@ namespace flotsam::io
     // particles.xdmf for the snapshots in particles.h5 so far (rank 0).
     void
     write_particle_xdmf() const;
+    // solution.xdmf from field_grids (rank 0).
+    void
+    write_field_xdmf() const;
 
     std::string                                directory;
     double                                     slab_thickness;
     bool                                       vtu, hdf5;
     unsigned int                               counter = 0;
     std::vector<std::pair<double, std::string>> field_records, particle_records;
-    std::vector<dealii::XDMFEntry>              xdmf_entries;
+    // Per field snapshot in HDF5: its grid in solution.xdmf.
+    std::vector<std::string> field_grids;
   };
 } // namespace flotsam::io
+
+namespace boost::serialization
+{
+  template <int dim>
+  struct version<flotsam::io::SnapshotWriter<dim>>
+  {
+    using type = boost::mpl::int_<1>;
+    using tag  = boost::mpl::integral_c_tag;
+    static constexpr int value = type::value;
+  };
+} // namespace boost::serialization
 
 #endif
