@@ -218,6 +218,29 @@ namespace flotsam::continuum
     assemble_scalar_gradient();
     if (prm.granular_temperature_model == GranularTemperatureModel::pde)
       scatter_t.initialize(matrix_t, dof_scalar, constraints_s);
+
+    // The lumped volumes int phi_i dx of the new mesh, so that the integrals
+    // over nodal fields hold before the first step on it (the momentum
+    // assembly recomputes them with its other lumped terms).
+    Vector             volume(owned_s, comm);
+    const QGauss<dim>  quad(2);
+    FEValues<dim>      fv(mapping, fe_scalar, quad, update_values | update_JxW_values);
+    dealii::Vector<double> cell_volume(fe_scalar.n_dofs_per_cell());
+    std::vector<types::global_dof_index> dofs(fe_scalar.n_dofs_per_cell());
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fv.reinit(cell);
+          cell->get_dof_indices(dofs);
+          cell_volume = 0.;
+          for (unsigned int q = 0; q < quad.size(); ++q)
+            for (unsigned int i = 0; i < dofs.size(); ++i)
+              cell_volume(i) += fv.shape_value(i, q) * fv.JxW(q);
+          constraints_s.distribute_local_to_global(cell_volume, dofs, volume);
+        }
+    volume.compress(VectorOperation::add);
+    constraints_s.distribute(volume);
+    lumped_volume = volume;
   }
 
   template <int dim>
@@ -445,6 +468,17 @@ namespace flotsam::continuum
 
   template <int dim>
   double
+  TwoFluidSolver<dim>::particle_volume() const
+  {
+    double volume = 0.;
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        volume += lumped_volume(i) * sources.eps_p(i);
+    return Utilities::MPI::sum(volume, comm);
+  }
+
+  template <int dim>
+  double
   TwoFluidSolver<dim>::source_interval(const double dt) const
   {
     return std::max(sources.interval > 0. ? sources.interval : dt, dt);
@@ -490,6 +524,23 @@ namespace flotsam::continuum
         }
     Utilities::MPI::sum(ArrayView<const double>(sum.data(), 2), comm,
                         ArrayView<double>(sum.data(), 2));
+    return sum;
+  }
+
+  template <int dim>
+  std::array<double, 2 * dim>
+  TwoFluidSolver<dim>::drag_impulse_integrals() const
+  {
+    std::array<double, 2 * dim> sum{};
+    for (const auto i : owned_s)
+      if (!constraints_s.is_constrained(i))
+        {
+          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+          for (unsigned int c = 0; c < 2 * dim; ++c)
+            sum[c] += lumped_volume(i) * sources.drag_impulse(vd[c]);
+        }
+    Utilities::MPI::sum(ArrayView<const double>(sum.data(), 2 * dim), comm,
+                        ArrayView<double>(sum.data(), 2 * dim));
     return sum;
   }
 
@@ -905,15 +956,36 @@ namespace flotsam::continuum
   }
 
   template <int dim>
+  dealii::Vector<float>
+  TwoFluidSolver<dim>::cell_volume_fraction_jumps() const
+  {
+    dealii::Vector<float> jump(tria.n_active_cells());
+    dealii::Vector<double> values(fe_scalar.n_dofs_per_cell());
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          // (hanging vertices take their constrained values: eps_m is
+          // distributed)
+          cell->get_dof_values(eps_m, values);
+          jump[cell->active_cell_index()] =
+            *std::max_element(values.begin(), values.end()) -
+            *std::min_element(values.begin(), values.end());
+        }
+    return jump;
+  }
+
+  template <int dim>
   void
   TwoFluidSolver<dim>::prepare_for_mesh_change()
   {
-    mass_before_transfer = diagnostics().medium_mass;
+    mass_before_transfer    = diagnostics().medium_mass;
+    impulse_before_transfer = drag_impulse_integrals();
     transfer_s = std::make_unique<Transfer>(dof_scalar);
     transfer_v = std::make_unique<Transfer>(dof_velocity);
     transfer_s->prepare_for_coarsening_and_refinement(
       std::vector<const Vector *>{&eps_m, &p, &theta, &p_kinetic});
-    transfer_v->prepare_for_coarsening_and_refinement(u);
+    transfer_v->prepare_for_coarsening_and_refinement(
+      std::vector<const Vector *>{&u, &sources.drag_impulse});
   }
 
   template <int dim>
@@ -922,10 +994,11 @@ namespace flotsam::continuum
   {
     setup_dofs();
     Vector e(owned_s, comm), pp(owned_s, comm), th(owned_s, comm), pk(owned_s, comm);
-    Vector uu(owned_v, comm);
+    Vector uu(owned_v, comm), impulse(owned_v, comm);
     std::vector<Vector *> scalars{&e, &pp, &th, &pk};
     transfer_s->interpolate(scalars);
-    transfer_v->interpolate(uu);
+    std::vector<Vector *> velocities{&uu, &impulse};
+    transfer_v->interpolate(velocities);
     for (Vector *v : scalars)
       constraints_s.distribute(*v);
     eps_m = e;
@@ -935,6 +1008,38 @@ namespace flotsam::continuum
     theta     = th;
     p_kinetic = pk;
     u         = uu;
+    // A nodal density of a Q1 field: refinement keeps it, and so its
+    // integral, exactly; coarsening interpolates, which loses about 1 % of
+    // the impulse where particles sit in the merged cells. That defect is
+    // put back per component in proportion to |I| m, so that the continua
+    // still receive all the particles gave, where they gave it.
+    constraints_vh.distribute(impulse);
+    sources.drag_impulse = impulse;
+    {
+      const auto                  after = drag_impulse_integrals();
+      std::array<double, 2 * dim> weight{};
+      for (const auto i : owned_s)
+        if (!constraints_s.is_constrained(i))
+          {
+            const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+            for (unsigned int c = 0; c < 2 * dim; ++c)
+              weight[c] += lumped_volume(i) * std::abs(impulse(vd[c]));
+          }
+      Utilities::MPI::sum(ArrayView<const double>(weight.data(), 2 * dim), comm,
+                          ArrayView<double>(weight.data(), 2 * dim));
+      for (const auto i : owned_s)
+        if (!constraints_s.is_constrained(i))
+          {
+            const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+            for (unsigned int c = 0; c < 2 * dim; ++c)
+              if (weight[c] > 0.)
+                impulse(vd[c]) += (impulse_before_transfer[c] - after[c]) *
+                                  std::abs(impulse(vd[c])) / weight[c];
+          }
+      impulse.compress(VectorOperation::add);
+      constraints_vh.distribute(impulse);
+      sources.drag_impulse = impulse;
+    }
     transfer_s.reset();
     transfer_v.reset();
 

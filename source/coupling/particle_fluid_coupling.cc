@@ -507,7 +507,8 @@ namespace flotsam::coupling
   void
   ParticleFluidCoupling<dim>::deposit(
     const dem::DEMSolver<dim>                                &dem,
-    typename continuum::TwoFluidSolver<dim>::ParticleSources &sources) const
+    typename continuum::TwoFluidSolver<dim>::ParticleSources &sources,
+    const bool                                                with_impulse) const
   {
     const auto &dof_s = continuum.scalar_dof_handler();
     const auto &dof_v = continuum.velocity_dof_handler();
@@ -557,20 +558,23 @@ namespace flotsam::coupling
     eps_p.add(s_index, s_eps);
     coefficient_gas.add(c_index, s_cg);
     coefficient_medium.add(c_index, s_cm);
-    impulse.add(v_index, v_impulse);
 
     for (auto *target : {&eps_p, &coefficient_gas, &coefficient_medium})
       {
         target->compress(VectorOperation::add);
         hanging_s->distribute(*target);
       }
-    impulse.compress(VectorOperation::add);
-    hanging_v->distribute(impulse);
     sources.eps_p                   = eps_p;
     sources.drag_coefficient_gas    = coefficient_gas;
     sources.drag_coefficient_medium = coefficient_medium;
-    sources.drag_impulse            = impulse;
     sources.interval                = span_of_last_cycle;
+    if (with_impulse)
+      {
+        impulse.add(v_index, v_impulse);
+        impulse.compress(VectorOperation::add);
+        hanging_v->distribute(impulse);
+        sources.drag_impulse = impulse;
+      }
   }
 
   template <int dim>
@@ -593,8 +597,7 @@ namespace flotsam::coupling
     typename continuum::TwoFluidSolver<dim>::ParticleSources &sources)
   {
     reinit();
-    sources.drag_impulse = 0.;
-    deposit(dem, sources);
+    deposit(dem, sources, false);
     sources.eps_p_old = sources.eps_p;
   }
 

@@ -2,7 +2,10 @@
 
 #include <deal.II/particles/particle_handler.h>
 
+#include <flotsam/core/input_error.h>
 #include <flotsam/simulation/mesh_adaptation.h>
+
+#include <limits>
 
 namespace flotsam
 {
@@ -13,19 +16,44 @@ namespace flotsam
   {
     prm.enter_subsection("adaptive refinement");
     prm.declare_entry("enabled", "false", Patterns::Bool(),
-                      "Adapt the mesh during the run [-].");
-    prm.declare_entry("interval", "20", Patterns::Integer(1),
-                      "Number of (outer) time steps between mesh "
-                      "adaptations [-].");
-    prm.declare_entry("maximum level", "2", Patterns::Integer(0, 10),
-                      "Largest number of refinements of a cell of the "
-                      "initial mesh [-].");
+                      "Adapt the mesh during the run to the bubbles and the bed "
+                      "surface (doc/theory/adaptivity.md) [-].");
+    prm.declare_entry("strategy", "eps_m jump", Patterns::Selection("eps_m jump|fixed fraction"),
+                      "eps_m jump: refine a cell where eps_m changes across it (largest "
+                      "minus smallest value at its vertices) by more than the refine "
+                      "threshold, coarsen it where by less than the coarsen threshold; "
+                      "fixed fraction: refine and coarsen the cells that hold the given "
+                      "shares of the summed indicator h^(1+dim/2) |grad eps_m| [-].");
+    prm.declare_entry("refine threshold", "0.1", Patterns::Double(0., 1.),
+                      "eps_m jump strategy: change of eps_m across a cell above which it "
+                      "is refined (a bubble edge changes eps_m by about the packed "
+                      "fraction) [-].");
+    prm.declare_entry("coarsen threshold", "0.05", Patterns::Double(0., 1.),
+                      "eps_m jump strategy: change of eps_m across a cell below which it "
+                      "is coarsened (all its siblings must be too) [-].");
     prm.declare_entry("refine fraction", "0.2", Patterns::Double(0., 1.),
-                      "Share of the total eps_m-jump indicator whose cells "
-                      "are refined (fixed-fraction strategy) [-].");
+                      "fixed fraction strategy: share of the summed indicator whose "
+                      "cells are refined [-].");
     prm.declare_entry("coarsen fraction", "0.3", Patterns::Double(0., 1.),
-                      "Share of the total indicator whose cells are "
-                      "coarsened [-].");
+                      "fixed fraction strategy: share of the summed indicator whose "
+                      "cells are coarsened [-].");
+    prm.declare_entry("minimum level", "0", Patterns::Integer(0, 10),
+                      "Fewest refinements of a cell of the initial mesh; cells below "
+                      "it are refined at the first adaptation [-].");
+    prm.declare_entry("maximum level", "2", Patterns::Integer(0, 10),
+                      "Most refinements of a cell of the initial mesh [-].");
+    prm.declare_entry("interval", "20", Patterns::Integer(1),
+                      "Number of (outer) time steps between mesh adaptations, unless "
+                      "a time interval is given [-].");
+    prm.declare_entry("time interval", "0", Patterns::Double(0.),
+                      "Simulated time between mesh adaptations; 0: every 'interval' "
+                      "steps [s].");
+    prm.declare_entry("refine around particles", "false", Patterns::Bool(),
+                      "Refine the cells holding particles to the maximum level too [-].");
+    prm.declare_entry("particle weight", "0", Patterns::Double(0.),
+                      "Work of one particle in the partition of the mesh among MPI "
+                      "ranks, in cells (each cell weighs 1); 0: cells only. Applied "
+                      "when the mesh is adapted [-].");
     prm.leave_subsection();
   }
 
@@ -33,16 +61,82 @@ namespace flotsam
   MeshAdaptationParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("adaptive refinement");
-    enabled       = prm.get_bool("enabled");
-    interval      = prm.get_integer("interval");
-    maximum_level = prm.get_integer("maximum level");
-    refine_fraction  = prm.get_double("refine fraction");
-    coarsen_fraction = prm.get_double("coarsen fraction");
+    enabled  = prm.get_bool("enabled");
+    strategy = prm.get("strategy") == "eps_m jump" ? Strategy::eps_m_jump :
+                                                     Strategy::fixed_fraction;
+    refine_threshold  = prm.get_double("refine threshold");
+    coarsen_threshold = prm.get_double("coarsen threshold");
+    refine_fraction   = prm.get_double("refine fraction");
+    coarsen_fraction  = prm.get_double("coarsen fraction");
+    minimum_level     = prm.get_integer("minimum level");
+    maximum_level     = prm.get_integer("maximum level");
+    interval          = prm.get_integer("interval");
+    time_interval     = prm.get_double("time interval");
+    refine_around_particles = prm.get_bool("refine around particles");
+    particle_weight         = prm.get_double("particle weight");
     prm.leave_subsection();
+    if (minimum_level > maximum_level)
+      throw InputError("adaptive refinement/minimum level",
+                       "must not exceed the maximum level");
+    if (strategy == Strategy::eps_m_jump && coarsen_threshold >= refine_threshold)
+      throw InputError("adaptive refinement/coarsen threshold",
+                       "must be below the refine threshold (a cell would be flagged "
+                       "both ways)");
   }
 
   template <int dim>
   void
+  flag_cells_by_thresholds(Triangulation<dim, dim>        &tria,
+                           const dealii::Vector<float>    &jump,
+                           const std::vector<bool>        &has_particles,
+                           const MeshAdaptationParameters &prm)
+  {
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const unsigned int level = cell->level();
+          const unsigned int index = cell->active_cell_index();
+          const bool         holds_particles = !has_particles.empty() && has_particles[index];
+          const bool         refine = level < prm.minimum_level ||
+                              jump[index] > prm.refine_threshold || holds_particles;
+          if (refine && level < prm.maximum_level)
+            cell->set_refine_flag();
+          else if (!refine && jump[index] < prm.coarsen_threshold &&
+                   level > prm.minimum_level)
+            cell->set_coarsen_flag();
+        }
+  }
+
+  template <int dim>
+  void
+  refine_initial_mesh_at_bed_surface(parallel::distributed::Triangulation<dim, dim> &tria,
+                                     const double                                    h,
+                                     const MeshAdaptationParameters                 &prm)
+  {
+    for (unsigned int level = 0; level < prm.maximum_level; ++level)
+      {
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->is_locally_owned() && static_cast<unsigned int>(cell->level()) == level)
+            {
+              double bottom = std::numeric_limits<double>::max(), top = -bottom;
+              for (const unsigned int v : cell->vertex_indices())
+                {
+                  bottom = std::min(bottom, cell->vertex(v)[dim - 1]);
+                  top    = std::max(top, cell->vertex(v)[dim - 1]);
+                }
+              // The nodes at or below h are filled, so the fraction falls to 0
+              // in the cell from the last filled row up: the one with h in
+              // [bottom, top).
+              const double margin = 1e-9 * (top - bottom);
+              if (level < prm.minimum_level || (bottom <= h + margin && top > h + margin))
+                cell->set_refine_flag();
+            }
+        tria.execute_coarsening_and_refinement();
+      }
+  }
+
+  template <int dim>
+  MeshChange
   adapt_mesh(parallel::distributed::Triangulation<dim, dim> &tria,
              dem::DEMSolver<dim>                            &dem,
              continuum::TwoFluidSolver<dim>                 *continuum,
@@ -50,23 +144,57 @@ namespace flotsam
   {
     dem.prepare_for_mesh_change();
     auto &handler = dem.particle_handler();
-    if (continuum)
-      continuum->flag_cells_by_volume_fraction_gradient(prm.refine_fraction,
-                                                        prm.coarsen_fraction,
-                                                        prm.maximum_level);
+    std::vector<bool> has_particles;
+    if (!continuum || prm.refine_around_particles)
+      {
+        has_particles.assign(tria.n_active_cells(), false);
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->is_locally_owned())
+            has_particles[cell->active_cell_index()] = handler.n_particles_in_cell(cell) > 0;
+      }
+    if (!continuum)
+      {
+        // The particles alone: refined where they are, coarse elsewhere.
+        MeshAdaptationParameters particles_only = prm;
+        particles_only.minimum_level     = 0;
+        particles_only.refine_threshold  = 1.;
+        particles_only.coarsen_threshold = 1.;
+        flag_cells_by_thresholds(tria, dealii::Vector<float>(tria.n_active_cells()),
+                                 has_particles, particles_only);
+      }
+    else if (prm.strategy == MeshAdaptationParameters::Strategy::eps_m_jump)
+      flag_cells_by_thresholds(tria, continuum->cell_volume_fraction_jumps(),
+                               has_particles, prm);
     else
-      for (const auto &cell : tria.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            if (handler.n_particles_in_cell(cell) > 0)
-              {
-                if (static_cast<unsigned int>(cell->level()) < prm.maximum_level)
+      {
+        continuum->flag_cells_by_volume_fraction_gradient(prm.refine_fraction,
+                                                          prm.coarsen_fraction,
+                                                          prm.maximum_level);
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              const unsigned int level = cell->level();
+              if (level <= prm.minimum_level)
+                cell->clear_coarsen_flag();
+              if ((level < prm.minimum_level ||
+                   (!has_particles.empty() && has_particles[cell->active_cell_index()])) &&
+                  level < prm.maximum_level)
+                {
+                  cell->clear_coarsen_flag();
                   cell->set_refine_flag();
-              }
-            else if (cell->level() > 0)
-              cell->set_coarsen_flag();
-          }
+                }
+            }
+      }
     tria.prepare_coarsening_and_refinement();
+    MeshChange change;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          change.refined += cell->refine_flag_set() ? 1 : 0;
+          change.coarsened += cell->coarsen_flag_set() ? 1 : 0;
+        }
+    change.refined   = Utilities::MPI::sum(change.refined, tria.get_communicator());
+    change.coarsened = Utilities::MPI::sum(change.coarsened, tria.get_communicator());
     handler.prepare_for_coarsening_and_refinement();
     if (continuum)
       continuum->prepare_for_mesh_change();
@@ -75,14 +203,27 @@ namespace flotsam
     dem.reinit_after_mesh_change();
     if (continuum)
       continuum->reinit_after_mesh_change();
+    return change;
   }
 
   template void
+  refine_initial_mesh_at_bed_surface<2>(parallel::distributed::Triangulation<2, 2> &, double,
+                                        const MeshAdaptationParameters &);
+  template void
+  refine_initial_mesh_at_bed_surface<3>(parallel::distributed::Triangulation<3, 3> &, double,
+                                        const MeshAdaptationParameters &);
+  template void
+  flag_cells_by_thresholds<2>(Triangulation<2, 2> &, const dealii::Vector<float> &,
+                              const std::vector<bool> &, const MeshAdaptationParameters &);
+  template void
+  flag_cells_by_thresholds<3>(Triangulation<3, 3> &, const dealii::Vector<float> &,
+                              const std::vector<bool> &, const MeshAdaptationParameters &);
+  template MeshChange
   adapt_mesh<2>(parallel::distributed::Triangulation<2, 2> &,
                 dem::DEMSolver<2> &,
                 continuum::TwoFluidSolver<2> *,
                 const MeshAdaptationParameters &);
-  template void
+  template MeshChange
   adapt_mesh<3>(parallel::distributed::Triangulation<3, 3> &,
                 dem::DEMSolver<3> &,
                 continuum::TwoFluidSolver<3> *,

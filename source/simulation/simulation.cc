@@ -37,6 +37,21 @@ namespace flotsam
 
   namespace
   {
+    // adaptation.csv, a row per mesh adaptation: the cells split and the
+    // cells merged into their parents; the changes are relative,
+    // (after - before) / before; the drag in transit is the particles'
+    // vertical impulse the continua have still to receive [N s per m of
+    // depth in 2D].
+    std::vector<std::string>
+    adaptation_columns()
+    {
+      return {"time", "step", "cells_before", "cells", "cells_refined",
+              "cells_coarsened", "medium_mass_change",
+              "particle_volume_change", "particles_before", "particles",
+              "gas_drag_in_transit_before", "gas_drag_in_transit",
+              "medium_drag_in_transit_before", "medium_drag_in_transit"};
+    }
+
     double
     wall_seconds()
     {
@@ -80,9 +95,10 @@ namespace flotsam
     // it changes, so that a checkpoint of another version is refused with a
     // message instead of failing in the middle of reading it. Checkpoints
     // written before the number existed read as format 0.
-    // Format 2 added the separation statistics; format 1 is still read,
-    // with the statistics starting empty at the resume.
-    constexpr unsigned int checkpoint_format = 2;
+    // Format 2 added the separation statistics, format 3 the record of the
+    // mesh adaptations; formats 1 and 2 are still read, with the missing
+    // statistics starting empty at the resume.
+    constexpr unsigned int checkpoint_format = 3;
     constexpr unsigned int checkpoint_format_without_separation = 1;
 
     // What a resumed run must agree with; also for the user to read.
@@ -205,9 +221,28 @@ namespace flotsam
     prm.geometry.create_mesh(tria);
     if (prm.control.resume)
       load_checkpoint_mesh();
+    else if (prm.adaptation.enabled && prm.fluid.enabled)
+      refine_initial_mesh_at_bed_surface(tria, prm.fluid.static_bed_height, prm.adaptation);
     dem = std::make_unique<dem::DEMSolver<dim>>(
       tria, mapping, prm.geometry, prm.particles,
       prm.control.template gravity<dim>(), prm.control.dem_steps_per_collision);
+    if (prm.adaptation.enabled && prm.adaptation.particle_weight > 0.)
+      particle_weights = tria.signals.weight.connect(
+        [this](const typename Triangulation<dim>::cell_iterator &cell,
+               const typename Triangulation<dim>::CellStatus     status) -> unsigned int {
+          // A cell weighs 1000 (deal.II's unit) plus its particles.
+          const auto  &handler = dem->particle_handler();
+          double       n       = 0.;
+          if (status == Triangulation<dim>::CELL_COARSEN)
+            for (const auto &child : cell->child_iterators())
+              n += handler.n_particles_in_cell(child);
+          else
+            n = handler.n_particles_in_cell(cell);
+          if (status == Triangulation<dim>::CELL_REFINE)
+            n /= GeometryInfo<dim>::max_children_per_cell;
+          return 1000 + static_cast<unsigned int>(
+                          std::lround(1000. * prm.adaptation.particle_weight * n));
+        });
     double clearance = 0.;
     if (prm.fluid.enabled)
       {
@@ -439,7 +474,8 @@ namespace flotsam
     const auto open = [&](const std::string &name, std::vector<std::string> columns,
                           const std::uintmax_t bytes_at_checkpoint) {
       const std::string file = (dir / name).string();
-      return prm.control.resume ?
+      // (a file the checkpoint did not know of starts anew)
+      return prm.control.resume && bytes_at_checkpoint > 0 ?
                std::make_unique<io::CSVWriter>(file, columns, bytes_at_checkpoint) :
                std::make_unique<io::CSVWriter>(file, columns);
     };
@@ -456,6 +492,8 @@ namespace flotsam
                         {"time", "dt", "nonlinear_iterations", "linear_iterations",
                          "rejected_attempts", "clipped_mass_fraction"},
                         step_log_bytes);
+      if (prm.adaptation.enabled)
+        adaptation_log = open("adaptation.csv", adaptation_columns(), adaptation_bytes);
       if (prm.control.resume)
         snapshots->discard_snapshots_after_checkpoint();
     });
@@ -602,12 +640,67 @@ namespace flotsam
   void
   Simulation<dim>::adapt_mesh_if_due()
   {
-    if (!prm.adaptation.enabled || step_number % prm.adaptation.interval != 0)
+    const auto &a = prm.adaptation;
+    if (!a.enabled)
+      return;
+    // By the time interval: when the step crossed a multiple of it (so a
+    // resumed run adapts where the uninterrupted one did).
+    const bool due =
+      a.time_interval > 0. ?
+        std::floor(time / a.time_interval * (1. + 1e-12)) >
+          std::floor((time - last_dt) / a.time_interval * (1. + 1e-12)) :
+        step_number % a.interval == 0;
+    if (!due)
       return;
     TimerOutput::Scope t(timer, "mesh adaptation");
-    adapt_mesh(tria, *dem, continuum.get(), prm.adaptation);
+    const unsigned int cells_before     = tria.n_global_active_cells();
+    const unsigned int particles_before = dem->n_particles();
+    const double mass_before   = continuum ? continuum->diagnostics().medium_mass : 0.;
+    const double volume_before = coupling ? continuum->particle_volume() : 0.;
+    const auto   transit_before =
+      coupling ? continuum->vertical_drag_in_transit() : std::array<double, 2>{};
+    const MeshChange change = adapt_mesh(tria, *dem, continuum.get(), a);
     if (coupling)
       coupling->redeposit_after_mesh_change(*dem, continuum->particle_sources());
+
+    const unsigned int cells     = tria.n_global_active_cells();
+    const unsigned int particles = dem->n_particles();
+    const auto relative_change = [](const double before, const double after) {
+      return before != 0. ? (after - before) / before : after;
+    };
+    const double mass_change =
+      continuum ? relative_change(mass_before, continuum->diagnostics().medium_mass) : 0.;
+    const double volume_change =
+      coupling ? relative_change(volume_before, continuum->particle_volume()) : 0.;
+    const auto transit =
+      coupling ? continuum->vertical_drag_in_transit() : std::array<double, 2>{};
+    fewest_cells = n_adaptations == 0 ? std::min(cells_before, cells) :
+                                        std::min({fewest_cells, cells_before, cells});
+    most_cells   = std::max({most_cells, cells_before, cells});
+    ++n_adaptations;
+    largest_medium_mass_change =
+      std::max(largest_medium_mass_change, std::abs(mass_change));
+    largest_particle_volume_change =
+      std::max(largest_particle_volume_change, std::abs(volume_change));
+    particles_changed_by_adaptation +=
+      std::abs(static_cast<int>(particles) - static_cast<int>(particles_before));
+    on_root_rank(comm, [&] {
+      adaptation_log->write_row(
+        {{"time", time},
+         {"step", step_number},
+         {"cells_before", cells_before},
+         {"cells", cells},
+         {"cells_refined", change.refined},
+         {"cells_coarsened", change.coarsened},
+         {"medium_mass_change", mass_change},
+         {"particle_volume_change", volume_change},
+         {"particles_before", particles_before},
+         {"particles", particles},
+         {"gas_drag_in_transit_before", transit_before[0]},
+         {"gas_drag_in_transit", transit[0]},
+         {"medium_drag_in_transit_before", transit_before[1]},
+         {"medium_drag_in_transit", transit[1]}});
+    });
   }
 
   template <int dim>
@@ -745,6 +838,7 @@ namespace flotsam
           timeseries_bytes = timeseries->bytes_written();
           step_log_bytes   = step_log ? step_log->bytes_written() : 0;
           budget_bytes     = budget_log ? budget_log->bytes_written() : 0;
+          adaptation_bytes = adaptation_log ? adaptation_log->bytes_written() : 0;
           serialize_run_state(archive);
         }
         out.close();
@@ -788,6 +882,10 @@ namespace flotsam
       archive &*continuum;
     if (coupling)
       archive &*coupling;
+    if (Archive::is_saving::value || loaded_checkpoint_format >= 3)
+      archive &adaptation_bytes &n_adaptations &fewest_cells &most_cells
+        &largest_medium_mass_change &largest_particle_volume_change
+          &particles_changed_by_adaptation;
   }
 
   // The coarse mesh of the input, refined and partitioned as in the checkpoint.
@@ -800,12 +898,12 @@ namespace flotsam
       throw InputError("simulation/resume",
                        "there is no checkpoint in '" + dir.string() + "'");
     const auto saved = CheckpointSummary::read(dir / "summary.txt");
-    if (saved.format != checkpoint_format &&
-        saved.format != checkpoint_format_without_separation)
+    if (saved.format > checkpoint_format ||
+        saved.format < checkpoint_format_without_separation)
       throw InputError("simulation/resume",
                        "the checkpoint in '" + dir.string() + "' has format " +
-                         std::to_string(saved.format) + "; this flotsam reads format " +
-                         std::to_string(checkpoint_format_without_separation) + " or " +
+                         std::to_string(saved.format) + "; this flotsam reads formats " +
+                         std::to_string(checkpoint_format_without_separation) + " to " +
                          std::to_string(checkpoint_format) +
                          " only (it was written by another version; start the run "
                          "again or resume it with that version)");
@@ -953,6 +1051,13 @@ namespace flotsam
                  << most_common->first << ")";
           }
       }
+    if (n_adaptations > 0)
+      line << "\nflotsam: " << n_adaptations << " mesh adaptations, " << fewest_cells
+           << " to " << most_cells << " cells; largest relative change across one: "
+           << std::setprecision(2) << std::scientific << largest_medium_mass_change
+           << " of the medium mass, " << largest_particle_volume_change
+           << " of the particle volume" << std::defaultfloat << "; particles lost or gained: "
+           << particles_changed_by_adaptation;
     pcout << line.str() << '\n'
           << "flotsam: results in " << prm.control.output_directory
           << "/ (timeseries.csv, layers.csv" << (coupling ? ", separation.csv" : "");

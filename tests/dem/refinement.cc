@@ -88,7 +88,10 @@ main(int argc, char **argv)
   adapted.insert_random_particles();
   const unsigned int n0 = fixed.n_particles();
 
-  MeshAdaptationParameters adaptation{true, 1, 2};
+  MeshAdaptationParameters adaptation;
+  adaptation.enabled       = true;
+  adaptation.interval      = 1;
+  adaptation.maximum_level = 2;
   bool ok = true;
   for (unsigned int cycle = 1; cycle <= 6; ++cycle)
     {

@@ -207,6 +207,11 @@ namespace flotsam::continuum
     flag_cells_by_volume_fraction_gradient(double refine_fraction,
                                            double coarsen_fraction,
                                            unsigned int maximum_level) const;
+    // Largest minus smallest eps_m at the vertices of each locally owned
+    // cell (by active cell index; 0 elsewhere): how far the fraction
+    // changes across the cell.
+    dealii::Vector<float>
+    cell_volume_fraction_jumps() const;
     void
     prepare_for_mesh_change();
     // Interpolation onto coarser cells does not conserve the medium mass;
@@ -260,6 +265,9 @@ namespace flotsam::continuum
     // (collective).
     std::array<double, 2>
     vertical_drag_in_transit() const;
+    // int eps_p dx over the domain, per unit depth in 2D [m^3] (collective).
+    double
+    particle_volume() const;
     // The nodal lumped pressure gradient int phi_j grad p / int phi_j
     // (velocity layout, in the gas components): with the lumped volumes,
     // the adjoint of the particle volume deposit in the pressure force
@@ -497,6 +505,11 @@ namespace flotsam::continuum
     manufactured_source(const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
                         unsigned int q);
     double mass_before_transfer = 0.;
+    // int I dx of each component of the drag impulse in transit, by the
+    // lumped volumes (collective).
+    std::array<double, 2 * dim>
+    drag_impulse_integrals() const;
+    std::array<double, 2 * dim> impulse_before_transfer{};
     double clipped_mass_fraction = 0.; // largest in the current step
   };
 } // namespace flotsam::continuum

@@ -9,7 +9,7 @@
 #include <flotsam/core/simulation_control.h>
 #include <flotsam/dem/dem_parameters.h>
 #include <flotsam/diagnostics/bed_diagnostics.h>
-#include <flotsam/simulation/mesh_adaptation.h>
+#include <flotsam/simulation/mesh_adaptation_parameters.h>
 
 #include <string>
 

@@ -107,9 +107,12 @@ namespace flotsam::coupling
     // -sum K V D (u(x_i) - v_i) / t (t the slab thickness in 2D, 1 in 3D).
     // Also the time between the centres of the last two averaging windows,
     // over which eps_p changed from its old level.
+    // Without the impulse, only the volume and the drag coefficients are
+    // spread, and the impulse in transit is left as it is.
     void
     deposit(const dem::DEMSolver<dim>                                &dem,
-            typename continuum::TwoFluidSolver<dim>::ParticleSources &sources) const;
+            typename continuum::TwoFluidSolver<dim>::ParticleSources &sources,
+            bool with_impulse = true) const;
     // The start of a run, before any sub-cycle: the particles' volume at
     // their current positions (no drag), also as the old level, so that the
     // first step has no displacement source (collective).
@@ -117,11 +120,15 @@ namespace flotsam::coupling
     deposit_initial_volume(const dem::DEMSolver<dim>                                &dem,
                            typename continuum::TwoFluidSolver<dim>::ParticleSources &sources);
 
-    // After a mesh change: reinit() and the last sub-cycle's sources onto the
-    // new mesh, also as the old level, since the particles' volume fraction
-    // did not change over the adaptation (collective). The averages hold the
-    // particles' positions, so a rank deposits what it averaged even if the
-    // repartition moved the particle to another rank.
+    // After a mesh change: reinit() and the last sub-cycle's volume and
+    // drag coefficients onto the new mesh, the volume also as the old
+    // level, since the particles' volume fraction did not change over the
+    // adaptation (collective). The averages hold the particles' positions,
+    // so a rank deposits what it averaged even if the repartition moved the
+    // particle to another rank. The impulse in transit is not deposited
+    // again: the continuum carried it through the change with its fields
+    // (it holds the part of earlier sub-cycles that the continua have not
+    // received yet, which the averages no longer know).
     void
     redeposit_after_mesh_change(
       const dem::DEMSolver<dim>                                &dem,

@@ -122,7 +122,11 @@ namespace flotsam
     std::unique_ptr<dem::DEMSolver<dim>>           dem;
     std::unique_ptr<continuum::TwoFluidSolver<dim>> continuum;
     std::unique_ptr<coupling::ParticleFluidCoupling<dim>> coupling;
-    std::unique_ptr<io::CSVWriter>                 timeseries, step_log, budget_log;
+    // The particles' share of the partition weights (adaptive refinement/
+    // particle weight); declared after dem, so that it is cut first.
+    boost::signals2::scoped_connection particle_weights;
+    std::unique_ptr<io::CSVWriter>                 timeseries, step_log, budget_log,
+      adaptation_log;
     diagnostics::MomentumBudgetRecorder<dim>       budget;
     std::unique_ptr<io::SnapshotWriter<dim>>       snapshots;
     std::unique_ptr<diagnostics::LayerStatistics<dim>> layers;
@@ -141,7 +145,15 @@ namespace flotsam
     unsigned int n_checkpoints = 0; // at multiples of the checkpoint interval
     double       time_of_last_checkpoint = -1.;
     // Of a resumed run: the length of the CSV files at the checkpoint [bytes].
-    std::uintmax_t timeseries_bytes = 0, step_log_bytes = 0, budget_bytes = 0;
+    std::uintmax_t timeseries_bytes = 0, step_log_bytes = 0, budget_bytes = 0,
+                   adaptation_bytes = 0;
+    // Over the mesh adaptations of the run (adaptation.csv): how many, the
+    // cells, and the largest relative change across one of the medium mass
+    // and the particle volume int eps_p dx (both conserved), and the
+    // particles lost or gained (none).
+    unsigned int n_adaptations = 0, fewest_cells = 0, most_cells = 0;
+    double       largest_medium_mass_change = 0., largest_particle_volume_change = 0.;
+    unsigned int particles_changed_by_adaptation = 0;
     std::string    stopped_by; // of a run that stopped before its end time
   };
 

@@ -1,0 +1,61 @@
+// Shared by the tests that run the whole application on an input text.
+#ifndef flotsam_tests_app_test_tools_h
+#define flotsam_tests_app_test_tools_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <flotsam/simulation/simulation.h>
+
+#include <iostream>
+#include <sstream>
+#include <string>
+
+namespace test
+{
+  // A bubbling column of 5 x 15 cells of 20 mm (0.1 m x 0.3 m, bed 0.15 m,
+  // air at 0.12 m/s), adapted every 0.01 s by the eps_m jump (refine above
+  // 0.1, coarsen below 0.05) up to 2 levels: 5 mm cells at the bed surface
+  // and the bubble edges.
+  inline const std::string adaptive_column = R"(
+    subsection simulation
+      set dimension = 2
+    end
+    subsection geometry
+      set width  = 0.1
+      set height = 0.3
+      set cells  = 5, 15
+    end
+    subsection gas
+      set inlet superficial velocity = 0.12
+    end
+    subsection medium
+      set initial bed height = 0.15
+    end
+    subsection adaptive refinement
+      set enabled           = true
+      set time interval     = 0.01
+      set maximum level     = 2
+      set refine threshold  = 0.1
+      set coarsen threshold = 0.05
+    end
+  )";
+
+  // Runs flotsam on the input text (later entries override earlier ones)
+  // and returns what it printed, which is kept off the test's output.
+  inline std::string
+  run_application(const std::string &input)
+  {
+    dealii::ParameterHandler handler;
+    flotsam::Parameters::declare_parameters(handler);
+    handler.parse_input_from_string(input);
+    flotsam::Parameters prm;
+    prm.parse_parameters(handler);
+    std::ostringstream log;
+    auto              *terminal = std::cout.rdbuf(log.rdbuf());
+    flotsam::run_simulation(prm, false);
+    std::cout.rdbuf(terminal);
+    return log.str();
+  }
+} // namespace test
+
+#endif
