@@ -24,11 +24,13 @@ namespace flotsam
                       "threshold, coarsen it where by less than the coarsen threshold; "
                       "fixed fraction: refine and coarsen the cells that hold the given "
                       "shares of the summed indicator h^(1+dim/2) |grad eps_m| [-].");
-    prm.declare_entry("refine threshold", "0.1", Patterns::Double(0., 1.),
+    prm.declare_entry("refine threshold", "0.03", Patterns::Double(0., 1.),
                       "eps_m jump strategy: change of eps_m across a cell above which it "
-                      "is refined (a bubble edge changes eps_m by about the packed "
-                      "fraction) [-].");
-    prm.declare_entry("coarsen threshold", "0.05", Patterns::Double(0., 1.),
+                      "is refined; a bubble edge changes eps_m by about the packed "
+                      "fraction, and on 20 mm cells a void must be caught while it "
+                      "changes eps_m by a few hundredths, or it never forms "
+                      "(doc/theory/adaptivity.md) [-].");
+    prm.declare_entry("coarsen threshold", "0.01", Patterns::Double(0., 1.),
                       "eps_m jump strategy: change of eps_m across a cell below which it "
                       "is coarsened (all its siblings must be too) [-].");
     prm.declare_entry("refine fraction", "0.2", Patterns::Double(0., 1.),

@@ -22,8 +22,8 @@ namespace flotsam
 
     bool         enabled       = false;
     Strategy     strategy      = Strategy::eps_m_jump;
-    double       refine_threshold  = 0.1;
-    double       coarsen_threshold = 0.05;
+    double       refine_threshold  = 0.03;
+    double       coarsen_threshold = 0.01;
     double       refine_fraction   = 0.2;
     double       coarsen_fraction  = 0.3;
     unsigned int minimum_level = 0;
