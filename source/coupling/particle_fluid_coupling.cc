@@ -101,20 +101,6 @@ namespace flotsam::coupling
     // A kernel narrower than a cell could miss every node.
     radius = std::max(prm.kernel_radius * particles.diameter, largest_cell);
 
-    // The largest cell at each owned node, over the ghost cells too.
-    std::vector<double> reach(dof_s.n_locally_owned_dofs(), 0.);
-    for (const auto &cell : dof_s.active_cell_iterators())
-      if (!cell->is_artificial())
-        for (const unsigned int v : cell->vertex_indices())
-          {
-            const auto g = cell->vertex_dof_index(v, 0);
-            if (dof_s.locally_owned_dofs().is_element(g))
-              {
-                const auto k = dof_s.locally_owned_dofs().index_within_set(g);
-                reach[k]     = std::max(reach[k], cell->diameter());
-              }
-          }
-
     // The table of the locally owned unconstrained nodes, then of all.
     std::vector<Node> mine;
     std::vector<bool> listed(dof_s.n_locally_owned_dofs(), false);
@@ -139,13 +125,12 @@ namespace flotsam::coupling
               n.scalar_dof = g;
               for (unsigned int c = 0; c < 2 * dim; ++c)
                 n.velocity_dofs[c] = vcell->vertex_dof_index(v, c);
-              n.reach = reach[k];
               mine.push_back(n);
             }
         }
     // Flattened to doubles for the exchange (dof indices below 2^53 are
     // exact).
-    constexpr unsigned int width = dim + 2 + 2 * dim + 1;
+    constexpr unsigned int width = dim + 2 + 2 * dim;
     std::vector<double>    flat;
     for (const auto &n : mine)
       {
@@ -155,7 +140,6 @@ namespace flotsam::coupling
         flat.push_back(n.scalar_dof);
         for (const auto g : n.velocity_dofs)
           flat.push_back(g);
-        flat.push_back(n.reach);
       }
     nodes.clear();
     for (const auto &part : Utilities::MPI::all_gather(comm, flat))
@@ -168,7 +152,6 @@ namespace flotsam::coupling
           n.scalar_dof = static_cast<types::global_dof_index>(part[k + dim + 1]);
           for (unsigned int c = 0; c < 2 * dim; ++c)
             n.velocity_dofs[c] = static_cast<types::global_dof_index>(part[k + dim + 2 + c]);
-          n.reach = part[k + dim + 2 + 2 * dim];
           nodes.push_back(n);
         }
 
@@ -492,23 +475,18 @@ namespace flotsam::coupling
         lo[d]       = std::max(b - 1, 0);
         hi[d]       = std::min(b + 1, static_cast<int>(n_buckets[d]) - 1);
       }
-    // The nodes within the largest radius, their distances in 'weights'.
-    std::array<int, dim> b       = lo;
-    double               nearest = std::numeric_limits<double>::max(), reach = 0.;
+    double               sum = 0.;
+    std::array<int, dim> b   = lo;
     while (true)
       {
         for (const unsigned int j : buckets[bucket_of(b)])
           {
-            const double distance = x.distance(nodes[j].position);
-            if (distance < radius)
+            const double w = kernel_shape(x.distance(nodes[j].position) / radius);
+            if (w > 0.)
               {
                 near.push_back(j);
-                weights.push_back(distance);
-                if (distance < nearest)
-                  {
-                    nearest = distance;
-                    reach   = nodes[j].reach;
-                  }
+                weights.push_back(w);
+                sum += w * nodes[j].volume;
               }
           }
         unsigned int d = 0;
@@ -520,30 +498,6 @@ namespace flotsam::coupling
         if (d == dim)
           break;
       }
-    // On an adaptive mesh the kernel follows the cells where the particle
-    // is: it reaches the largest cell around the nearest node (and 1.5 times
-    // that node's distance, so the node is always inside); on a uniform
-    // mesh this is the largest radius, whatever the particle's place.
-    // (Cells of one size differ in their diagonals by round-off: within
-    // 1e-9 of the largest radius is the largest radius.)
-    double local_radius = std::max({prm.kernel_radius * particles.diameter, reach, 1.5 * nearest});
-    if (local_radius > radius * (1. - 1e-9))
-      local_radius = radius;
-    double       sum          = 0.;
-    unsigned int kept         = 0;
-    for (unsigned int k = 0; k < near.size(); ++k)
-      {
-        const double w = kernel_shape(weights[k] / local_radius);
-        if (w > 0.)
-          {
-            near[kept]    = near[k];
-            weights[kept] = w;
-            sum += w * nodes[near[k]].volume;
-            ++kept;
-          }
-      }
-    near.resize(kept);
-    weights.resize(kept);
     AssertThrow(sum > 0., ExcMessage("a particle has no mesh node within the kernel radius"));
     for (double &w : weights)
       w /= sum;

@@ -146,8 +146,7 @@ namespace flotsam::coupling
     Tensor<1, dim>
     total_particle_drag() const;
 
-    // The largest kernel radius, at least the largest cell diagonal [m];
-    // a particle's own reaches at least the cells around its nearest node.
+    // The kernel radius, at least the largest cell diagonal [m].
     double
     kernel_radius() const
     {
@@ -261,9 +260,6 @@ namespace flotsam::coupling
       double                                          volume;
       dealii::types::global_dof_index                 scalar_dof;
       std::array<dealii::types::global_dof_index, 2 * dim> velocity_dofs;
-      // The largest diagonal of the cells around it [m]: the kernel of a
-      // particle nearest to this node reaches at least that far.
-      double reach;
     };
     std::vector<Node> nodes;
     // Nodes bucketed on a grid of spacing 'radius' over the bed box.
