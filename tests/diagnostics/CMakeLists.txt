@@ -3,3 +3,8 @@ deal_ii_pickup_tests()
 # known bubbles (its --self-test; Debian's python3 with numpy).
 add_test(NAME diagnostics/bubble_statistics
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/bubble-statistics --self-test)
+# The statistics of scripts/amr-study (batch-means errors, the dominant
+# frequency, agreement within two combined errors) on synthetic signals
+# with known answers (its --self-test).
+add_test(NAME diagnostics/amr_study_statistics
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/amr-study --self-test)
