@@ -17,6 +17,7 @@
 #include <deal.II/lac/sparsity_tools.h>
 
 #include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/error_estimator.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <flotsam/closures/kinetic_theory.h>
@@ -927,25 +928,34 @@ namespace flotsam::continuum
 
   template <int dim>
   void
-  TwoFluidSolver<dim>::flag_cells_by_volume_fraction_gradient(
-    const double       refine_fraction,
-    const double       coarsen_fraction,
-    const unsigned int maximum_level) const
+  TwoFluidSolver<dim>::flag_cells_by_volume_fraction_indicator(
+    const VolumeFractionIndicator kind,
+    const double                  refine_fraction,
+    const double                  coarsen_fraction,
+    const unsigned int            maximum_level) const
   {
-    // Indicator: h^(1+dim/2) |grad eps_m| at the cell centre, the jump of
-    // eps_m across the cell; it marks the bed surface and bubble edges.
     dealii::Vector<float> indicator(tria.n_active_cells());
-    const QMidpoint<dim>  quad;
-    FEValues<dim>         fv(mapping, fe_scalar, quad, update_gradients);
-    std::vector<Tensor<1, dim>> grad(1);
-    for (const auto &cell : dof_scalar.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          fv.reinit(cell);
-          fv.get_function_gradients(eps_m, grad);
-          indicator[cell->active_cell_index()] =
-            grad[0].norm() * std::pow(cell->diameter(), 1. + 0.5 * dim);
-        }
+    if (kind == VolumeFractionIndicator::kelly)
+      // The walls carry no flux of the medium: their faces add nothing.
+      KellyErrorEstimator<dim>::estimate(mapping, dof_scalar, QGauss<dim - 1>(2), {}, eps_m,
+                                         indicator);
+    else
+      {
+        // The gradient times h^(1+dim/2): the jump of eps_m across the cell
+        // weighted by the square root of its volume; it marks the bed
+        // surface and bubble edges.
+        const QMidpoint<dim>        quad;
+        FEValues<dim>               fv(mapping, fe_scalar, quad, update_gradients);
+        std::vector<Tensor<1, dim>> grad(1);
+        for (const auto &cell : dof_scalar.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              fv.reinit(cell);
+              fv.get_function_gradients(eps_m, grad);
+              indicator[cell->active_cell_index()] =
+                grad[0].norm() * std::pow(cell->diameter(), 1. + 0.5 * dim);
+            }
+      }
     auto &t = const_cast<parallel::distributed::Triangulation<dim, dim> &>(tria);
     parallel::distributed::GridRefinement::refine_and_coarsen_fixed_fraction(
       t, indicator, refine_fraction, coarsen_fraction);

@@ -18,12 +18,14 @@ namespace flotsam
     prm.declare_entry("enabled", "false", Patterns::Bool(),
                       "Adapt the mesh during the run to the bubbles and the bed "
                       "surface (doc/theory/adaptivity.md) [-].");
-    prm.declare_entry("strategy", "eps_m jump", Patterns::Selection("eps_m jump|fixed fraction"),
+    prm.declare_entry("strategy", "eps_m jump", Patterns::Selection("eps_m jump|fixed fraction|kelly"),
                       "eps_m jump: refine a cell where eps_m changes across it (largest "
                       "minus smallest value at its vertices) by more than the refine "
                       "threshold, coarsen it where by less than the coarsen threshold; "
                       "fixed fraction: refine and coarsen the cells that hold the given "
-                      "shares of the summed indicator h^(1+dim/2) |grad eps_m| [-].");
+                      "shares of the summed indicator h^(1+dim/2) |grad eps_m|; kelly: "
+                      "the same shares of the summed Kelly indicator of eps_m (the jump "
+                      "of its normal derivative across the faces, Kelly et al. 1983) [-].");
     prm.declare_entry("refine threshold", "0.03", Patterns::Double(0., 1.),
                       "eps_m jump strategy: change of eps_m across a cell above which it "
                       "is refined; a bubble edge changes eps_m by about the packed "
@@ -34,11 +36,11 @@ namespace flotsam
                       "eps_m jump strategy: change of eps_m across a cell below which it "
                       "is coarsened (all its siblings must be too) [-].");
     prm.declare_entry("refine fraction", "0.2", Patterns::Double(0., 1.),
-                      "fixed fraction strategy: share of the summed indicator whose "
-                      "cells are refined [-].");
+                      "fixed fraction and kelly strategies: share of the summed indicator "
+                      "whose cells are refined [-].");
     prm.declare_entry("coarsen fraction", "0.3", Patterns::Double(0., 1.),
-                      "fixed fraction strategy: share of the summed indicator whose "
-                      "cells are coarsened [-].");
+                      "fixed fraction and kelly strategies: share of the summed indicator "
+                      "whose cells are coarsened [-].");
     prm.declare_entry("minimum level", "0", Patterns::Integer(0, 10),
                       "Fewest refinements of a cell of the initial mesh; cells below "
                       "it are refined at the first adaptation [-].");
@@ -64,8 +66,10 @@ namespace flotsam
   {
     prm.enter_subsection("adaptive refinement");
     enabled  = prm.get_bool("enabled");
-    strategy = prm.get("strategy") == "eps_m jump" ? Strategy::eps_m_jump :
-                                                     Strategy::fixed_fraction;
+    const std::string name = prm.get("strategy");
+    strategy = name == "eps_m jump" ? Strategy::eps_m_jump :
+               name == "kelly"      ? Strategy::kelly :
+                                      Strategy::fixed_fraction;
     refine_threshold  = prm.get_double("refine threshold");
     coarsen_threshold = prm.get_double("coarsen threshold");
     refine_fraction   = prm.get_double("refine fraction");
@@ -169,9 +173,11 @@ namespace flotsam
                                has_particles, prm);
     else
       {
-        continuum->flag_cells_by_volume_fraction_gradient(prm.refine_fraction,
-                                                          prm.coarsen_fraction,
-                                                          prm.maximum_level);
+        using Indicator = typename continuum::TwoFluidSolver<dim>::VolumeFractionIndicator;
+        continuum->flag_cells_by_volume_fraction_indicator(
+          prm.strategy == MeshAdaptationParameters::Strategy::kelly ? Indicator::kelly :
+                                                                      Indicator::gradient,
+          prm.refine_fraction, prm.coarsen_fraction, prm.maximum_level);
         for (const auto &cell : tria.active_cell_iterators())
           if (cell->is_locally_owned())
             {

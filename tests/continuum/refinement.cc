@@ -42,7 +42,8 @@ main(int argc, char **argv)
     {
       bed.run_to(bed.time + 0.04);
       const double before = bed.solver->diagnostics().medium_mass;
-      bed.solver->flag_cells_by_volume_fraction_gradient(0.3, 0.3, 1);
+      bed.solver->flag_cells_by_volume_fraction_indicator(
+        flotsam::continuum::TwoFluidSolver<2>::VolumeFractionIndicator::gradient, 0.3, 0.3, 1);
       bed.tria.prepare_coarsening_and_refinement();
       bed.solver->prepare_for_mesh_change();
       bed.tria.execute_coarsening_and_refinement();

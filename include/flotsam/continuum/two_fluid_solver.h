@@ -202,11 +202,22 @@ namespace flotsam::continuum
     void
     add_fields(dealii::DataOut<dim, dim> &data_out) const;
 
-    // Adaptation: set flags from the eps_m gradient, then transfer.
+    // Per-cell indicators of where eps_m changes (doc/theory/adaptivity.md).
+    enum class VolumeFractionIndicator
+    {
+      // h^(1+dim/2) |grad eps_m| at the cell centre.
+      gradient,
+      // Kelly et al. (1983): the jump of the normal derivative of eps_m
+      // across the cell's faces.
+      kelly
+    };
+    // Adaptation: flag the cells that hold the given shares of the summed
+    // indicator (none refined beyond maximum_level), then transfer.
     void
-    flag_cells_by_volume_fraction_gradient(double refine_fraction,
-                                           double coarsen_fraction,
-                                           unsigned int maximum_level) const;
+    flag_cells_by_volume_fraction_indicator(VolumeFractionIndicator indicator,
+                                            double                  refine_fraction,
+                                            double                  coarsen_fraction,
+                                            unsigned int            maximum_level) const;
     // Largest minus smallest eps_m at the vertices of each locally owned
     // cell (by active cell index; 0 elsewhere): how far the fraction
     // changes across the cell.

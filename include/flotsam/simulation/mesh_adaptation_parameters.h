@@ -17,7 +17,10 @@ namespace flotsam
       eps_m_jump,
       // The cells holding the given shares of the summed indicator
       // h^(1+dim/2) |grad eps_m| are refined and coarsened.
-      fixed_fraction
+      fixed_fraction,
+      // The same with Kelly's indicator of eps_m (the jump of its normal
+      // derivative across faces).
+      kelly
     };
 
     bool         enabled       = false;
