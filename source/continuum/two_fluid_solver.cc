@@ -512,23 +512,6 @@ namespace flotsam::continuum
   }
 
   template <int dim>
-  std::array<double, 2>
-  TwoFluidSolver<dim>::vertical_drag_in_transit() const
-  {
-    std::array<double, 2> sum{{0., 0.}};
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        {
-          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
-          sum[0] += lumped_volume(i) * sources.drag_impulse(vd[dim - 1]);
-          sum[1] += lumped_volume(i) * sources.drag_impulse(vd[2 * dim - 1]);
-        }
-    Utilities::MPI::sum(ArrayView<const double>(sum.data(), 2), comm,
-                        ArrayView<double>(sum.data(), 2));
-    return sum;
-  }
-
-  template <int dim>
   std::array<double, 2 * dim>
   TwoFluidSolver<dim>::drag_impulse_integrals() const
   {

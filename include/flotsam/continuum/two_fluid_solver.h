@@ -275,7 +275,11 @@ namespace flotsam::continuum
     // nodes (vertical component; gas, medium) [N s] per unit depth in 2D
     // (collective).
     std::array<double, 2>
-    vertical_drag_in_transit() const;
+    vertical_drag_in_transit() const
+    {
+      const auto integrals = drag_impulse_integrals();
+      return {{integrals[dim - 1], integrals[2 * dim - 1]}};
+    }
     // int eps_p dx over the domain, per unit depth in 2D [m^3] (collective).
     double
     particle_volume() const;

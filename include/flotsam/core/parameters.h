@@ -8,7 +8,8 @@
 #include <flotsam/coupling/coupling_parameters.h>
 #include <flotsam/core/simulation_control.h>
 #include <flotsam/dem/dem_parameters.h>
-#include <flotsam/diagnostics/bed_diagnostics.h>
+#include <flotsam/diagnostics/layer_parameters.h>
+#include <flotsam/diagnostics/separation.h>
 #include <flotsam/simulation/mesh_adaptation_parameters.h>
 
 #include <string>

@@ -5,6 +5,7 @@
 
 #include <flotsam/coupling/particle_fluid_coupling.h>
 #include <flotsam/dem/dem_solver.h>
+#include <flotsam/diagnostics/layer_parameters.h>
 #include <flotsam/diagnostics/separation.h>
 
 #include <map>
@@ -13,19 +14,6 @@
 
 namespace flotsam::diagnostics
 {
-  struct LayerParameters
-  {
-    double       layer_thickness;
-    unsigned int n_layers;
-    double       averaging_start;
-    double       averaging_end;
-
-    static void
-    declare_parameters(dealii::ParameterHandler &prm);
-    void
-    parse_parameters(dealii::ParameterHandler &prm);
-  };
-
   // The columns of timeseries.csv (doc/cases.md contract, in that order, then
   // flotsam's own) for the given density classes.
   std::vector<std::string>
