@@ -117,6 +117,35 @@ namespace test
     return n_failed == 0 ? 0 : 1;
   }
 
+  // The bubbling column of refinement.cc and kelly_indicator.cc: 0.1 m x
+  // 0.3 m on 8 x 24 cells, 0.15 m of medium, air at 0.13 m/s, free-slip
+  // gas walls, the algebraic granular temperature.
+  inline std::string
+  small_bubbling_column()
+  {
+    return R"(
+      subsection simulation
+        set dimension = 2
+      end
+      subsection time stepping
+        set initial time step = 1e-4
+        set maximum time step = 1e-3
+      end
+      subsection geometry
+        set width  = 0.1
+        set height = 0.3
+        set cells  = 8, 24
+      end
+      subsection gas
+        set inlet superficial velocity = 0.13
+        set wall model = free slip
+      end
+      subsection medium
+        set initial bed height = 0.15
+      end
+    )";
+  }
+
   // The gently fluidized emulsion of uniform_emulsion.cc and
   // coupling/buoyancy.cc: a 0.1 m x 0.4 m column with 0.2 m of medium at
   // 1.1 U_mf (0.07 m/s), free slip for both phases at the walls, the

@@ -15,27 +15,7 @@ int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  test::ContinuumBed<2> bed(R"(
-    subsection simulation
-      set dimension = 2
-    end
-    subsection time stepping
-      set initial time step = 1e-4
-      set maximum time step = 1e-3
-    end
-    subsection geometry
-      set width  = 0.1
-      set height = 0.3
-      set cells  = 8, 24
-    end
-    subsection gas
-      set inlet superficial velocity = 0.13
-      set wall model = free slip
-    end
-    subsection medium
-      set initial bed height = 0.15
-    end
-  )");
+  test::ContinuumBed<2> bed(test::small_bubbling_column());
   using Solver = flotsam::continuum::TwoFluidSolver<2>;
 
   const auto        jumps   = bed.solver->cell_volume_fraction_jumps();
