@@ -828,6 +828,7 @@ namespace flotsam
       continuum->checkpoint_written();
     dem->continue_after_checkpoint();
 
+    update_run_part();
     const unsigned int n_particles = dem->n_particles();
     bool               written     = true;
     if (root)
@@ -842,6 +843,9 @@ namespace flotsam
           serialize_run_state(archive);
         }
         out.close();
+        // Beside the state, not in it: the state of a resumed run is the
+        // uninterrupted run's to the bit (doc/running.md), its timings not.
+        io::write_run_parts((fresh / "run_parts.csv").string(), run_parts);
         written = bool(out);
         if (written)
           {
@@ -855,6 +859,7 @@ namespace flotsam
               Utilities::MPI::n_mpi_processes(comm));
             fs::remove_all(kept);
             fs::rename(fresh, kept);
+            write_run_parts();
           }
       }
     if (!Utilities::MPI::broadcast(comm, written, 0))
@@ -946,6 +951,9 @@ namespace flotsam
             << ") holds no separation statistics; separation.csv counts the samples "
                "from t = "
             << time << " s on only" << std::endl;
+    // A checkpoint from before the record (2026-12-18) has none: the
+    // record then starts at the resume.
+    run_parts = io::read_run_parts((dir / "run_parts.csv").string());
     dem->resume_from_checkpoint();
     if (continuum)
       continuum->resume_from_checkpoint();
@@ -956,6 +964,24 @@ namespace flotsam
     time_of_last_checkpoint = time;
     pcout << "flotsam: resuming at t = " << time << " s (step " << step_number
           << ") from " << dir.string() << std::endl;
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::update_run_part()
+  {
+    auto &part        = run_parts.back();
+    part.end_time     = time;
+    part.steps        = step_number - step_at_part_start;
+    part.wall_seconds = Utilities::MPI::broadcast(comm, wall_seconds() - wall_start, 0);
+    part.cpu_seconds  = Utilities::MPI::sum(io::process_cpu_seconds() - cpu_at_part_start, comm);
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::write_run_parts() const
+  {
+    io::write_run_parts(prm.control.output_directory + "/run_parts.csv", run_parts);
   }
 
   template <int dim>
@@ -1058,6 +1084,27 @@ namespace flotsam
            << " of the medium mass, " << largest_particle_volume_change
            << " of the particle volume" << std::defaultfloat << "; particles lost or gained: "
            << particles_changed_by_adaptation;
+    // Timings only where the timer summary is printed: tests switch both off.
+    if (prm.control.timer_summary && !run_parts.empty())
+      {
+        const auto per_simulated_second = [](const io::RunPart &p) {
+          return p.end_time > p.start_time ? p.cpu_seconds / (p.end_time - p.start_time) : 0.;
+        };
+        io::RunPart all = run_parts.front();
+        for (unsigned int k = 1; k < run_parts.size(); ++k)
+          {
+            all.end_time = run_parts[k].end_time;
+            all.cpu_seconds += run_parts[k].cpu_seconds;
+          }
+        line << "\nflotsam: cost " << std::setprecision(4) << run_parts.back().cpu_seconds
+             << " CPU s on " << run_parts.back().ranks << " rank(s), "
+             << per_simulated_second(run_parts.back()) << " per simulated s";
+        if (run_parts.size() > 1)
+          line << "; the whole run from t = " << all.start_time << " s, in "
+               << run_parts.size() << " parts: " << all.cpu_seconds << " CPU s, "
+               << per_simulated_second(all) << " per simulated s";
+        line << " (run_parts.csv)";
+      }
     pcout << line.str() << '\n'
           << "flotsam: results in " << prm.control.output_directory
           << "/ (timeseries.csv, layers.csv" << (coupling ? ", separation.csv" : "");
@@ -1098,6 +1145,9 @@ namespace flotsam
     prepare_output_directory();
     wall_start = wall_last_progress = wall_last_checkpoint = wall_seconds();
     time_at_start = time;
+    run_parts.push_back({time, time, 0, Utilities::MPI::n_mpi_processes(comm), 0., 0., commit()});
+    cpu_at_part_start  = io::process_cpu_seconds();
+    step_at_part_start = step_number;
     if (!prm.control.resume)
       {
         write_diagnostics();
@@ -1146,6 +1196,9 @@ namespace flotsam
 
     if (prm.control.progress_interval_wall > 0.)
       report_progress(true);
+    update_run_part();
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      write_run_parts();
     layers->write(prm.control.output_directory + "/layers.csv", comm);
     if (coupling && Utilities::MPI::this_mpi_process(comm) == 0)
       diagnostics::write_separation_csv(prm.control.output_directory + "/separation.csv",

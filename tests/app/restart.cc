@@ -15,7 +15,10 @@
 // (the last two averaged over 0.03-0.1 s, across the restart, so the
 // statistics carried by the checkpoint are checked too): agreement to 1e-7
 // relative (1e-12 absolute for values near zero); the same rows; the
-// snapshot records continued, not restarted.
+// snapshot records continued, not restarted. The cost record
+// run_parts.csv (doc/running.md) follows the checkpoint: two parts,
+// 0-0.05 s and 0.05-0.1 s (the killed part, done again, not counted), whose
+// steps add up to the uninterrupted run's, each with CPU and wall time.
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -66,6 +69,25 @@ namespace
     auto              *terminal = std::cout.rdbuf(log.rdbuf());
     flotsam::run_simulation(parameters(directory, end_time, resume), false);
     std::cout.rdbuf(terminal);
+  }
+
+  // The rows of run_parts.csv, the part's name first (1, 2, ..., all).
+  std::vector<std::vector<std::string>>
+  run_parts(const std::string &directory)
+  {
+    std::ifstream                         in(directory + "/run_parts.csv");
+    std::vector<std::vector<std::string>> rows;
+    std::string                           line;
+    std::getline(in, line); // the header
+    while (std::getline(in, line))
+      {
+        std::stringstream        s(line);
+        std::vector<std::string> fields;
+        for (std::string f; std::getline(s, f, ',');)
+          fields.push_back(f);
+        rows.push_back(fields);
+      }
+    return rows;
   }
 
   unsigned int
@@ -119,6 +141,36 @@ main(int argc, char **argv)
                          count(std::string("restart-whole/") + record, "<DataSet"), 0.);
   test::check_relative("particle snapshots of the resumed run (0, 0.02, ..., 0.1 s)",
                        count("restart-parts/particles.pvd", "<DataSet"), 6, 0.);
+  {
+    // Columns: part, start_time, end_time, steps, ranks, wall_seconds,
+    // cpu_seconds, ...
+    const auto whole = run_parts("restart-whole"), parts = run_parts("restart-parts");
+    const auto value = [](const std::vector<std::string> &row, const unsigned int column) {
+      return row.size() > column ? std::stod(row[column]) : -1.;
+    };
+    test::check_relative("run_parts.csv rows of the resumed run (2 parts and 'all')",
+                         parts.size(), 3, 0.);
+    if (parts.size() == 3 && whole.size() == 2)
+      {
+        test::check_relative("part 1 ends at [s]", value(parts[0], 2), 0.05, 1e-12);
+        test::check_relative("part 2 starts at [s]", value(parts[1], 1), 0.05, 1e-12);
+        test::check_relative("part 2 ends at [s]", value(parts[1], 2), 0.1, 1e-12);
+        test::check_relative("steps of the two parts vs the uninterrupted run",
+                             value(parts[0], 3) + value(parts[1], 3), value(whole[0], 3), 0.);
+        test::check_relative("steps in 'all' vs the sum of the parts", value(parts[2], 3),
+                             value(parts[0], 3) + value(parts[1], 3), 0.);
+        test::check_relative("ranks of part 2", value(parts[1], 4),
+                             dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 0.);
+        unsigned int without_time = 0;
+        for (unsigned int k = 0; k < 2; ++k)
+          without_time += !(value(parts[k], 5) > 0. && value(parts[k], 6) > 0.);
+        test::check_below("parts without wall or CPU time", without_time, 0.);
+        // (a relative difference: the seconds themselves are no test output)
+        const double cpu_sum = value(parts[0], 6) + value(parts[1], 6);
+        test::check_below("|CPU seconds in 'all' - the sum of the parts| / the sum",
+                          std::abs(value(parts[2], 6) - cpu_sum) / cpu_sum, 1e-5);
+      }
+  }
   test::check_above("a checkpoint at the end of the resumed run",
                     std::filesystem::exists("restart-parts/checkpoint/state") ? 1 : 0, 1, 1);
   return test::exit_code();

@@ -15,6 +15,7 @@
 #include <flotsam/diagnostics/momentum_budget.h>
 #include <flotsam/dem/dem_solver.h>
 #include <flotsam/io/csv_writer.h>
+#include <flotsam/io/run_parts.h>
 #include <flotsam/io/snapshot_writer.h>
 
 #include <cstdint>
@@ -111,6 +112,11 @@ namespace flotsam
     report_progress(bool force);
     void
     print_summary();
+    // The running part's figures, up to now (collective), and run_parts.csv.
+    void
+    update_run_part();
+    void
+    write_run_parts() const;
 
     const Parameters                               prm;
     const RunRecord                                record;
@@ -155,6 +161,10 @@ namespace flotsam
     double       largest_medium_mass_change = 0., largest_particle_volume_change = 0.;
     unsigned int particles_changed_by_adaptation = 0;
     std::string    stopped_by; // of a run that stopped before its end time
+    // The parts of the run so far, the running one last (run_parts.csv).
+    std::vector<io::RunPart> run_parts;
+    double                   cpu_at_part_start  = 0.;
+    unsigned int             step_at_part_start = 0;
   };
 
   // Run (or only set up, for --dry-run) in the dimension of the parameters.
