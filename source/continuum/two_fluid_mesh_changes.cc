@@ -1,0 +1,228 @@
+// The two-fluid state across mesh adaptation and checkpoints: the
+// refinement indicators, the transfer and the resume (doc/theory/adaptivity.md).
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/distributed/grid_refinement.h>
+#include <deal.II/distributed/solution_transfer.h>
+
+#include <deal.II/fe/fe_values.h>
+
+#include <deal.II/lac/vector.h>
+
+#include <deal.II/numerics/error_estimator.h>
+
+#include <flotsam/closures/kinetic_theory.h>
+#include <flotsam/continuum/manufactured_solution.h>
+#include <flotsam/continuum/two_fluid_solver.h>
+#include <flotsam/core/input_error.h>
+
+#include "discrete_operators.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <cmath>
+
+namespace flotsam::continuum
+{
+  using namespace dealii;
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::flag_cells_by_volume_fraction_indicator(
+    const VolumeFractionIndicator kind,
+    const double                  refine_fraction,
+    const double                  coarsen_fraction,
+    const unsigned int            maximum_level) const
+  {
+    dealii::Vector<float> indicator(tria.n_active_cells());
+    if (kind == VolumeFractionIndicator::kelly)
+      // The walls carry no flux of the medium: their faces add nothing.
+      KellyErrorEstimator<dim>::estimate(mapping, dof_scalar, QGauss<dim - 1>(2), {}, eps_m,
+                                         indicator);
+    else
+      {
+        // The gradient times h^(1+dim/2): the jump of eps_m across the cell
+        // weighted by the square root of its volume; it marks the bed
+        // surface and bubble edges.
+        const QMidpoint<dim>        quad;
+        FEValues<dim>               fv(mapping, fe_scalar, quad, update_gradients);
+        std::vector<Tensor<1, dim>> grad(1);
+        for (const auto &cell : dof_scalar.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              fv.reinit(cell);
+              fv.get_function_gradients(eps_m, grad);
+              indicator[cell->active_cell_index()] =
+                grad[0].norm() * std::pow(cell->diameter(), 1. + 0.5 * dim);
+            }
+      }
+    auto &t = const_cast<parallel::distributed::Triangulation<dim, dim> &>(tria);
+    parallel::distributed::GridRefinement::refine_and_coarsen_fixed_fraction(
+      t, indicator, refine_fraction, coarsen_fraction);
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned() &&
+          static_cast<unsigned int>(cell->level()) >= maximum_level)
+        cell->clear_refine_flag();
+  }
+
+  template <int dim>
+  dealii::Vector<float>
+  TwoFluidSolver<dim>::cell_volume_fraction_jumps() const
+  {
+    dealii::Vector<float> jump(tria.n_active_cells());
+    dealii::Vector<double> values(fe_scalar.n_dofs_per_cell());
+    for (const auto &cell : dof_scalar.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          // (hanging vertices take their constrained values: eps_m is
+          // distributed)
+          cell->get_dof_values(eps_m, values);
+          jump[cell->active_cell_index()] =
+            *std::max_element(values.begin(), values.end()) -
+            *std::min_element(values.begin(), values.end());
+        }
+    return jump;
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::prepare_for_mesh_change()
+  {
+    mass_before_transfer    = diagnostics().medium_mass;
+    impulse_before_transfer = drag_impulse_integrals();
+    transfer_s = std::make_unique<Transfer>(dof_scalar);
+    transfer_v = std::make_unique<Transfer>(dof_velocity);
+    transfer_s->prepare_for_coarsening_and_refinement(
+      std::vector<const Vector *>{&eps_m, &p, &theta, &p_kinetic});
+    transfer_v->prepare_for_coarsening_and_refinement(
+      std::vector<const Vector *>{&u, &sources.drag_impulse});
+  }
+
+  template <int dim>
+  double
+  TwoFluidSolver<dim>::reinit_after_mesh_change()
+  {
+    setup_dofs();
+    Vector e(owned_s, comm), pp(owned_s, comm), th(owned_s, comm), pk(owned_s, comm);
+    Vector uu(owned_v, comm), impulse(owned_v, comm);
+    std::vector<Vector *> scalars{&e, &pp, &th, &pk};
+    transfer_s->interpolate(scalars);
+    std::vector<Vector *> velocities{&uu, &impulse};
+    transfer_v->interpolate(velocities);
+    for (Vector *v : scalars)
+      constraints_s.distribute(*v);
+    eps_m = e;
+    build_velocity_constraints();
+    constraints_v.distribute(uu);
+    p         = pp;
+    theta     = th;
+    p_kinetic = pk;
+    u         = uu;
+    // A nodal density of a Q1 field: refinement keeps it, and so its
+    // integral, exactly; coarsening interpolates, which loses about 1 % of
+    // the impulse where particles sit in the merged cells. That defect is
+    // put back per component in proportion to |I| m, so that the continua
+    // still receive all the particles gave, where they gave it.
+    constraints_vh.distribute(impulse);
+    sources.drag_impulse = impulse;
+    {
+      const auto                  after = drag_impulse_integrals();
+      std::array<double, 2 * dim> weight{};
+      for (const auto i : owned_s)
+        if (!constraints_s.is_constrained(i))
+          {
+            const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+            for (unsigned int c = 0; c < 2 * dim; ++c)
+              weight[c] += lumped_volume(i) * std::abs(impulse(vd[c]));
+          }
+      Utilities::MPI::sum(ArrayView<const double>(weight.data(), 2 * dim), comm,
+                          ArrayView<double>(weight.data(), 2 * dim));
+      for (const auto i : owned_s)
+        if (!constraints_s.is_constrained(i))
+          {
+            const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+            for (unsigned int c = 0; c < 2 * dim; ++c)
+              if (weight[c] > 0.)
+                impulse(vd[c]) += (impulse_before_transfer[c] - after[c]) *
+                                  std::abs(impulse(vd[c])) / weight[c];
+          }
+      impulse.compress(VectorOperation::add);
+      constraints_vh.distribute(impulse);
+      sources.drag_impulse = impulse;
+    }
+    transfer_s.reset();
+    transfer_v.reset();
+
+    const double mass_after = diagnostics().medium_mass;
+    const double defect =
+      mass_before_transfer > 0. ?
+        (mass_after - mass_before_transfer) / mass_before_transfer :
+        0.;
+    if (mass_after > 0.)
+      {
+        e *= mass_before_transfer / mass_after;
+        eps_m = e;
+      }
+    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+      update_kinetic_pressure();
+    accept_new_state();
+    return defect;
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::prepare_for_checkpoint()
+  {
+    transfer_s = std::make_unique<Transfer>(dof_scalar);
+    transfer_v = std::make_unique<Transfer>(dof_velocity);
+    transfer_s->prepare_for_serialization(std::vector<const Vector *>{
+      &eps_m, &p, &theta, &p_kinetic, &sources.eps_p, &sources.eps_p_old,
+      &sources.drag_coefficient_gas, &sources.drag_coefficient_medium});
+    transfer_v->prepare_for_serialization(
+      std::vector<const Vector *>{&u, &sources.drag_impulse});
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::checkpoint_written()
+  {
+    transfer_s.reset();
+    transfer_v.reset();
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::resume_from_checkpoint()
+  {
+    std::vector<Vector> s(8, Vector(owned_s, comm));
+    std::vector<Vector> v(2, Vector(owned_v, comm));
+    std::vector<Vector *> scalars, velocities;
+    for (auto &x : s)
+      scalars.push_back(&x);
+    for (auto &x : v)
+      velocities.push_back(&x);
+    // In the order of prepare_for_checkpoint(), after the DEM's particles.
+    Transfer(dof_scalar).deserialize(scalars);
+    Transfer(dof_velocity).deserialize(velocities);
+    // The values come back as they were saved, constrained nodes included:
+    // the inlet's gas velocity, say, is a constraint of the step to come,
+    // not of the state that was saved.
+    eps_m     = s[0];
+    p         = s[1];
+    theta     = s[2];
+    p_kinetic = s[3];
+    u         = v[0];
+    accept_new_state();
+    // The sources as the coupling left them.
+    sources.eps_p                   = s[4];
+    sources.eps_p_old               = s[5];
+    sources.drag_coefficient_gas    = s[6];
+    sources.drag_coefficient_medium = s[7];
+    sources.drag_impulse            = v[1];
+  }
+
+  template class TwoFluidSolver<2>;
+  template class TwoFluidSolver<3>;
+} // namespace flotsam::continuum
