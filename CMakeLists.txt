@@ -6,7 +6,7 @@ deal_ii_initialize_cached_variables()
 
 project(flotsam VERSION 0.1.0 LANGUAGES CXX)
 
-file(GLOB_RECURSE FLOTSAM_LIBRARY_SOURCES
+file(GLOB_RECURSE FLOTSAM_LIBRARY_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/source/core/*.cc
   ${CMAKE_SOURCE_DIR}/source/dem/*.cc
   ${CMAKE_SOURCE_DIR}/source/linear_algebra/*.cc

@@ -27,8 +27,8 @@ namespace flotsam::io
     const auto row = [&out](const std::string &name, const RunPart &p) {
       const double simulated = p.end_time - p.start_time;
       out << name << ',' << std::setprecision(10) << p.start_time << ',' << p.end_time << ','
-          << p.steps << ',' << p.ranks << ',' << std::setprecision(6) << p.wall_seconds << ','
-          << p.cpu_seconds << ',' << (simulated > 0. ? p.wall_seconds / simulated : 0.) << ','
+          << p.steps << ',' << p.ranks << ',' << p.wall_seconds << ',' << p.cpu_seconds << ','
+          << std::setprecision(6) << (simulated > 0. ? p.wall_seconds / simulated : 0.) << ','
           << (simulated > 0. ? p.cpu_seconds / simulated : 0.) << ',' << p.commit << '\n';
     };
     for (unsigned int k = 0; k < parts.size(); ++k)
@@ -65,13 +65,21 @@ namespace flotsam::io
         if (fields.size() < 10 || fields[0] == "all")
           continue;
         RunPart p;
-        p.start_time   = std::stod(fields[1]);
-        p.end_time     = std::stod(fields[2]);
-        p.steps        = std::stoul(fields[3]);
-        p.ranks        = std::stoul(fields[4]);
-        p.wall_seconds = std::stod(fields[5]);
-        p.cpu_seconds  = std::stod(fields[6]);
-        p.commit       = fields[9];
+        try
+          {
+            p.start_time   = std::stod(fields[1]);
+            p.end_time     = std::stod(fields[2]);
+            p.steps        = std::stoul(fields[3]);
+            p.ranks        = std::stoul(fields[4]);
+            p.wall_seconds = std::stod(fields[5]);
+            p.cpu_seconds  = std::stod(fields[6]);
+          }
+        catch (const std::exception &)
+          {
+            // A damaged record must not stop a resume: it starts anew.
+            return {};
+          }
+        p.commit = fields[9];
         parts.push_back(p);
       }
     return parts;

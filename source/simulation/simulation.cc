@@ -709,6 +709,9 @@ namespace flotsam
     run_parts.push_back({time, time, 0, Utilities::MPI::n_mpi_processes(comm), 0., 0., commit()});
     cpu_at_part_start  = io::process_cpu_seconds();
     step_at_part_start = step_number;
+    // At once: the record in the folder must not be an earlier run's.
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      write_run_parts();
     if (!prm.control.resume)
       {
         write_diagnostics();

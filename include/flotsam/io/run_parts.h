@@ -30,7 +30,7 @@ namespace flotsam::io
   write_run_parts(const std::string &filename, const std::vector<RunPart> &parts);
 
   // The parts in a file that write_run_parts() wrote (none if it does not
-  // exist).
+  // exist or cannot be read: a resumed run then records from the resume).
   std::vector<RunPart>
   read_run_parts(const std::string &filename);
 } // namespace flotsam::io
