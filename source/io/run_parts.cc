@@ -17,13 +17,30 @@ namespace flotsam::io
     return seconds(usage.ru_utime) + seconds(usage.ru_stime);
   }
 
+  RunPart
+  whole_run(const std::vector<RunPart> &parts)
+  {
+    RunPart all;
+    for (unsigned int k = 0; k < parts.size(); ++k)
+      {
+        all.end_time = parts[k].end_time;
+        all.steps += parts[k].steps;
+        all.ranks  = k == 0 || parts[k].ranks == all.ranks ? parts[k].ranks : 0;
+        all.commit = k == 0 || parts[k].commit == all.commit ? parts[k].commit : "several";
+        all.wall_seconds += parts[k].wall_seconds;
+        all.cpu_seconds += parts[k].cpu_seconds;
+      }
+    if (!parts.empty())
+      all.start_time = parts.front().start_time;
+    return all;
+  }
+
   void
   write_run_parts(const std::string &filename, const std::vector<RunPart> &parts)
   {
     std::ofstream out(filename);
     out << "part,start_time,end_time,steps,ranks,wall_seconds,cpu_seconds,"
            "wall_per_simulated_second,cpu_per_simulated_second,commit\n";
-    RunPart all;
     const auto row = [&out](const std::string &name, const RunPart &p) {
       const double simulated = p.end_time - p.start_time;
       out << name << ',' << std::setprecision(10) << p.start_time << ',' << p.end_time << ','
@@ -32,21 +49,9 @@ namespace flotsam::io
           << (simulated > 0. ? p.cpu_seconds / simulated : 0.) << ',' << p.commit << '\n';
     };
     for (unsigned int k = 0; k < parts.size(); ++k)
-      {
-        row(std::to_string(k + 1), parts[k]);
-        all.end_time = parts[k].end_time;
-        all.steps += parts[k].steps;
-        // 0 ranks and commit "several": the parts differ in them.
-        all.ranks  = k == 0 || parts[k].ranks == all.ranks ? parts[k].ranks : 0;
-        all.commit = k == 0 || parts[k].commit == all.commit ? parts[k].commit : "several";
-        all.wall_seconds += parts[k].wall_seconds;
-        all.cpu_seconds += parts[k].cpu_seconds;
-      }
+      row(std::to_string(k + 1), parts[k]);
     if (!parts.empty())
-      {
-        all.start_time = parts.front().start_time;
-        row("all", all);
-      }
+      row("all", whole_run(parts));
   }
 
   std::vector<RunPart>

@@ -122,12 +122,7 @@ namespace flotsam
         const auto per_simulated_second = [](const io::RunPart &p) {
           return p.end_time > p.start_time ? p.cpu_seconds / (p.end_time - p.start_time) : 0.;
         };
-        io::RunPart all = run_parts.front();
-        for (unsigned int k = 1; k < run_parts.size(); ++k)
-          {
-            all.end_time = run_parts[k].end_time;
-            all.cpu_seconds += run_parts[k].cpu_seconds;
-          }
+        const io::RunPart all = io::whole_run(run_parts);
         line << "\nflotsam: cost " << std::setprecision(4) << run_parts.back().cpu_seconds
              << " CPU s on " << run_parts.back().ranks << " rank(s), "
              << per_simulated_second(run_parts.back()) << " per simulated s";

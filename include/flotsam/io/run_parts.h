@@ -24,6 +24,12 @@ namespace flotsam::io
   double
   process_cpu_seconds();
 
+  // The whole run as one part: from the first part's start to the last
+  // one's end, steps, wall and CPU seconds summed; ranks 0 and commit
+  // "several" where the parts differ in them.
+  RunPart
+  whole_run(const std::vector<RunPart> &parts);
+
   // run_parts.csv: a row per part, and the whole run's CPU (and wall)
   // seconds per simulated second in the last row ("all").
   void
