@@ -105,7 +105,8 @@ namespace flotsam::continuum
                       "step [-].");
     prm.declare_entry("volume fraction tolerance", "1e-4", Patterns::Double(0.),
                       "An outer iteration has converged when eps_m changes "
-                      "by less than this at every node [-] ...");
+                      "by less than this (at every node, or in the rms norm: "
+                      "convergence norm) [-] ...");
     prm.declare_entry("velocity tolerance", "1e-2", Patterns::Double(0.),
                       "... and the velocities by less than this times the "
                       "largest of their magnitude and the inlet velocity "
@@ -113,6 +114,14 @@ namespace flotsam::continuum
                       "transports nothing), "
                       "and (pde model) Theta by less than this times its "
                       "largest value [-].");
+    prm.declare_entry("convergence norm", "max", Patterns::Selection("max|rms"),
+                      "How the changes above are measured: max, the largest "
+                      "change at any node; rms, the root mean square over the "
+                      "nodes weighted by their volume (eps_m and the medium "
+                      "velocity over the nodes holding medium, eps_m >= 1e-4 "
+                      "before or after the iteration), so that one node at a "
+                      "bubble's edge does not hold back the whole step "
+                      "(doc/theory/two_fluid.md, One time step) [-].");
     prm.declare_entry("linear solver tolerance", "1e-10", Patterns::Double(0.),
                       "Relative residual reduction of every linear solve [-]; "
                       "the mass error of the eps_m step is of this order.");
@@ -184,6 +193,8 @@ namespace flotsam::continuum
     max_nonlinear_iterations  = prm.get_integer("maximum nonlinear iterations");
     volume_fraction_tolerance = prm.get_double("volume fraction tolerance");
     velocity_tolerance        = prm.get_double("velocity tolerance");
+    convergence_norm          = prm.get("convergence norm") == "rms" ? ConvergenceNorm::rms :
+                                                                       ConvergenceNorm::max;
     linear_tolerance          = prm.get_double("linear solver tolerance");
     packing_tolerance         = prm.get_double("packing tolerance");
     dilute_limit              = prm.get_double("dilute limit");

@@ -192,6 +192,7 @@ namespace test
     std::unique_ptr<flotsam::continuum::TwoFluidSolver<dim>> solver;
     double time = 0., dt;
     unsigned int n_steps = 0, n_rejected = 0;
+    unsigned long n_outer_iterations = 0; // of the accepted steps
 
     // With a manufactured solution, the solver approximates its steady
     // state instead of the bed's.
@@ -231,7 +232,10 @@ namespace test
             {
               const auto report = solver->advance(step);
               if (report.accepted)
-                break;
+                {
+                  n_outer_iterations += report.nonlinear_iterations;
+                  break;
+                }
               ++n_rejected;
               step *= 0.5;
               AssertThrow(step >= prm.control.minimum_time_step,

@@ -17,6 +17,15 @@ namespace flotsam::continuum
     pde
   };
 
+  // How the outer iterations' changes are measured against their
+  // tolerances: the largest change at any node, or the volume-weighted root
+  // mean square over the nodes (doc/theory/two_fluid.md, "One time step").
+  enum class ConvergenceNorm
+  {
+    max,
+    rms
+  };
+
   enum class MediumWallModel
   {
     free_slip,
@@ -53,6 +62,7 @@ namespace flotsam::continuum
     unsigned int max_nonlinear_iterations;
     double       volume_fraction_tolerance;
     double       velocity_tolerance;
+    ConvergenceNorm convergence_norm;
     double       linear_tolerance;
     double       packing_tolerance;
     double       dilute_limit;
