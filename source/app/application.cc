@@ -5,7 +5,7 @@
 #include <flotsam/app/application.h>
 #include <flotsam/app/separation_of_run.h>
 #include <flotsam/core/input_error.h>
-#include <flotsam/core/parameters.h>
+#include <flotsam/simulation/parameters.h>
 #include <flotsam/io/run_log.h>
 #include <flotsam/simulation/simulation.h>
 

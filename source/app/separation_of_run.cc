@@ -2,7 +2,7 @@
 
 #include <flotsam/app/separation_of_run.h>
 #include <flotsam/core/input_error.h>
-#include <flotsam/core/parameters.h>
+#include <flotsam/simulation/parameters.h>
 #include <flotsam/diagnostics/separation.h>
 #include <flotsam/io/particle_snapshots.h>
 

@@ -14,7 +14,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <flotsam/app/application.h>
-#include <flotsam/core/parameters.h>
+#include <flotsam/simulation/parameters.h>
 
 #include "../continuum/continuum_test_tools.h"
 

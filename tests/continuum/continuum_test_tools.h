@@ -14,7 +14,7 @@
 
 #include <flotsam/continuum/manufactured_solution.h>
 #include <flotsam/continuum/two_fluid_solver.h>
-#include <flotsam/core/parameters.h>
+#include <flotsam/simulation/parameters.h>
 
 #include <algorithm>
 #include <cmath>

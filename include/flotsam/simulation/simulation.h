@@ -9,7 +9,7 @@
 #include <deal.II/fe/mapping_q.h>
 
 #include <flotsam/continuum/two_fluid_solver.h>
-#include <flotsam/core/parameters.h>
+#include <flotsam/simulation/parameters.h>
 #include <flotsam/coupling/particle_fluid_coupling.h>
 #include <flotsam/diagnostics/bed_diagnostics.h>
 #include <flotsam/diagnostics/momentum_budget.h>

@@ -1,4 +1,4 @@
-#include <flotsam/core/parameters.h>
+#include <flotsam/simulation/parameters.h>
 
 namespace flotsam
 {

@@ -1,5 +1,5 @@
-#ifndef flotsam_core_parameters_h
-#define flotsam_core_parameters_h
+#ifndef flotsam_simulation_parameters_h
+#define flotsam_simulation_parameters_h
 
 #include <deal.II/base/parameter_handler.h>
 
