@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 #include <functional>
 #include <iomanip>
 #include <iostream>
@@ -254,6 +255,17 @@ namespace test
       run_to(t_end, [] {});
     }
   };
+
+  // Euclidean distance of two nodal vectors, as the convergence tests
+  // compare whole fields.
+  inline double
+  l2_distance(const std::vector<double> &a, const std::vector<double> &b)
+  {
+    double d = 0.;
+    for (unsigned int i = 0; i < a.size(); ++i)
+      d += (a[i] - b[i]) * (a[i] - b[i]);
+    return std::sqrt(d);
+  }
 } // namespace test
 
 #endif

@@ -68,15 +68,6 @@ namespace
       }
     return s;
   }
-
-  double
-  difference(const std::vector<double> &a, const std::vector<double> &b)
-  {
-    double d = 0.;
-    for (unsigned int i = 0; i < a.size(); ++i)
-      d += (a[i] - b[i]) * (a[i] - b[i]);
-    return std::sqrt(d);
-  }
 } // namespace
 
 int
@@ -105,12 +96,12 @@ main(int argc, char **argv)
        std::vector<std::pair<std::string, std::vector<double> State::*>>{{"eps_m", &State::eps_m},
                                                                        {"pressure", &State::p}})
     {
-      const double time_error = difference(reference.*field, half_step.*field);
+      const double time_error = test::l2_distance(reference.*field, half_step.*field);
       for (const auto &[norm, s] : std::vector<std::pair<std::string, const State *>>{
              {"max", &max_norm}, {"rms", &rms_norm}})
         test::check_within("outer iteration error of " + name + " over the time error, " +
                              norm + " norm",
-                           difference(s->*field, reference.*field) / time_error,
+                           test::l2_distance(s->*field, reference.*field) / time_error,
                            0.25,
                            0.25,
                            2);

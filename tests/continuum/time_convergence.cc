@@ -108,15 +108,6 @@ namespace
     s.n_rejected = bed.n_rejected;
     return s;
   }
-
-  double
-  difference(const std::vector<double> &a, const std::vector<double> &b)
-  {
-    double d = 0.;
-    for (unsigned int i = 0; i < a.size(); ++i)
-      d += (a[i] - b[i]) * (a[i] - b[i]);
-    return std::sqrt(d);
-  }
 } // namespace
 
 int
@@ -138,8 +129,8 @@ main(int argc, char **argv)
          {"gas velocity", &State::gas_velocity, false}})
     for (unsigned int k = 0; k + 2 < runs.size(); ++k)
       {
-        const double order = std::log2(difference(runs[k].*field, runs[k + 1].*field) /
-                                       difference(runs[k + 1].*field, runs[k + 2].*field));
+        const double order = std::log2(test::l2_distance(runs[k].*field, runs[k + 1].*field) /
+                                       test::l2_distance(runs[k + 1].*field, runs[k + 2].*field));
         const std::string what =
           "observed order in dt of " + name + ", pair " + std::to_string(k + 1);
         if (checked)
