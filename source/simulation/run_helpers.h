@@ -5,6 +5,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -26,6 +27,15 @@ namespace flotsam::simulation_internal
   event_time(const unsigned int n, const double interval)
   {
     return n * interval;
+  }
+
+  // The number of the first event after t, events at t included as already
+  // written: a resumed run counts on the grid of its own interval, which
+  // may differ from that of the run it continues.
+  inline unsigned int
+  first_event_after(const double t, const double interval)
+  {
+    return static_cast<unsigned int>(std::floor(t / interval * (1. + 1e-12))) + 1;
   }
 
   // The latest complete checkpoint; a new one is written beside it and

@@ -718,6 +718,12 @@ namespace flotsam
         if (prm.control.output_interval > 0.)
           write_snapshot();
       }
+    else
+      {
+        n_diagnostics = first_event_after(time, prm.control.diagnostics_interval);
+        if (prm.control.output_interval > 0.)
+          n_snapshots = first_event_after(time, prm.control.output_interval);
+      }
 
     while (time < prm.control.end_time * (1. - 1e-12))
       {
