@@ -12,6 +12,11 @@
 // continuum_steps.csv are the bytes of the uninterrupted run, which wrote
 // no checkpoint: a checkpoint, written at whatever step the stop came,
 // does not change a run (doc/running.md "Checkpoints and resuming").
+// Last, a run to 0.03 s with a row every 0.02 s is continued to 0.06 s
+// with a row every 0.01 s (a long run resumed with denser output): the
+// rows must fall on 0 and 0.02 s and then on every 0.01 s after 0.03 s
+// (counted on the first part's grid, the next row would be due at 0.02 s,
+// behind the resumed time).
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -112,5 +117,23 @@ main(int argc, char **argv)
   test::check_above("resumed with resume = auto: finished",
                     run("stop-signal", "set resume = auto"), 1, 1);
   compare("SIGTERM", "stop-signal");
+
+  std::filesystem::remove_all("stop-interval");
+  test::check_above("0-0.03 s, a row every 0.02 s: finished",
+                    run("stop-interval",
+                        "set end time = 0.03\n set diagnostics interval = 0.02\n"
+                        " set checkpoint interval = 0.03"),
+                    1, 1);
+  test::check_above("resumed to 0.06 s with a row every 0.01 s: finished",
+                    run("stop-interval", "set resume = true"), 1, 1);
+  std::vector<double> times;
+  for (const auto &row : test::read_rows("stop-interval/timeseries.csv"))
+    times.push_back(row.at("time"));
+  const std::vector<double> expected{0., 0.02, 0.04, 0.05, 0.06};
+  double largest_offset = times.size() == expected.size() ? 0. : 1.;
+  for (unsigned int i = 0; i < times.size() && i < expected.size(); ++i)
+    largest_offset = std::max(largest_offset, std::abs(times[i] - expected[i]));
+  test::check_below("rows at 0, 0.02, 0.04, 0.05, 0.06 s: largest offset [s]",
+                    largest_offset, 1e-12);
   return test::exit_code();
 }
