@@ -14,6 +14,8 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
+#include <flotsam/linear_algebra/vector_layout.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -47,9 +49,9 @@ namespace flotsam::continuum::internal
   class LocalSum
   {
   public:
-    explicit LocalSum(const dealii::IndexSet &relevant)
-      : relevant(relevant)
-      , values(relevant.n_elements(), 0.)
+    explicit LocalSum(const linear_algebra::VectorLayout &layout)
+      : layout(layout)
+      , values(layout.relevant().n_elements(), 0.)
     {}
 
     double &
@@ -58,16 +60,16 @@ namespace flotsam::continuum::internal
       return values[k];
     }
 
-    // target += the sum, each constrained entry moved to the dofs it
-    // depends on (hanging nodes) or dropped (prescribed values), as
-    // AffineConstraints::distribute_local_to_global does. Collective: it
-    // compresses target.
+    // target (owned entries) += the sum, each constrained entry moved to
+    // the dofs it depends on (hanging nodes) or dropped (prescribed values),
+    // as AffineConstraints::distribute_local_to_global does. Collective.
     void
     add_to(dealii::TrilinosWrappers::MPI::Vector   &target,
            const dealii::AffineConstraints<double> &constraints)
     {
-      std::vector<dealii::types::global_dof_index> ghost_index;
-      std::vector<double>                          ghost_value;
+      const dealii::IndexSet                      &relevant = layout.relevant();
+      std::vector<dealii::types::global_dof_index> beyond_index;
+      std::vector<double>                          beyond_value;
       for (const auto &line : constraints.get_lines())
         {
           if (!relevant.is_element(line.index))
@@ -78,35 +80,30 @@ namespace flotsam::continuum::internal
               values[relevant.index_within_set(j)] += w * v;
             else
               {
-                ghost_index.push_back(j);
-                ghost_value.push_back(w * v);
+                beyond_index.push_back(j);
+                beyond_value.push_back(w * v);
               }
           v = 0.;
         }
-      const dealii::IndexSet &owned = target.locally_owned_elements();
-      double                 *own   = target.trilinos_vector()[0];
-      unsigned int            k     = 0;
-      for (const auto g : relevant)
+      layout.add_relevant_sums(target, values);
+      // A hanging node of a ghost cell whose coarse neighbour is not a
+      // ghost depends on a dof this rank does not see: sent to its owner
+      // the way deal.II does (rare: only across rank boundaries in
+      // adapted meshes).
+      const MPI_Comm comm = target.get_mpi_communicator();
+      if (dealii::Utilities::MPI::max(beyond_index.empty() ? 0u : 1u, comm) > 0)
         {
-          if (values[k] != 0.)
-            {
-              if (owned.is_element(g))
-                own[owned.index_within_set(g)] += values[k];
-              else
-                {
-                  ghost_index.push_back(g);
-                  ghost_value.push_back(values[k]);
-                }
-            }
-          ++k;
+          dealii::TrilinosWrappers::MPI::Vector beyond;
+          beyond.reinit(layout.owned(), relevant, comm, /*vector_writable=*/true);
+          beyond.add(beyond_index, beyond_value);
+          beyond.compress(dealii::VectorOperation::add);
+          target += beyond;
         }
-      target.add(ghost_index, ghost_value);
-      target.compress(dealii::VectorOperation::add);
     }
 
   private:
-    const dealii::IndexSet &relevant;
-    std::vector<double>     values;
+    const linear_algebra::VectorLayout &layout;
+    std::vector<double>                 values;
   };
 
   template <typename MatrixType = dealii::TrilinosWrappers::SparseMatrix>

@@ -46,8 +46,8 @@ namespace flotsam::continuum
     matrix_t = 0.;
     Vector lumped_diagonal, lumped_rhs;
     for (Vector *v : {&lumped_diagonal, &lumped_rhs})
-      v->reinit(owned_s, relevant_s, comm, /*vector_writable=*/true);
-    internal::LocalSum diagonal_sum(relevant_s), rhs_sum(relevant_s);
+      *v = layout_s->owned_vector();
+    internal::LocalSum diagonal_sum(*layout_s), rhs_sum(*layout_s);
 
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
@@ -189,7 +189,7 @@ namespace flotsam::continuum
 
     // The lumped terms go in after the hanging-node condensation, as in
     // the eps_m transport, so that the M-matrix property survives it.
-    Vector rhs(owned_s, comm);
+    Vector rhs(layout_s->owned_vector());
     for (const auto i : owned_s)
       {
         matrix_t.add(i, i, lumped_diagonal(i));
@@ -201,15 +201,15 @@ namespace flotsam::continuum
 
     TrilinosWrappers::PreconditionILU ilu;
     ilu.initialize(matrix_t);
-    Vector solution(owned_s, comm);
-    solution = theta;
+    Vector solution(layout_s->owned_vector());
+    assign(solution, theta);
     const unsigned int its =
       internal::solve_gmres(matrix_t, solution, rhs, ilu, prm.linear_tolerance);
     for (const auto i : owned_s)
       solution(i) = std::max(double(solution(i)), prm.granular_temperature_floor);
     solution.compress(VectorOperation::insert);
     constraints_s.distribute(solution);
-    theta = solution;
+    assign(theta, solution);
     update_kinetic_pressure();
     return its;
   }
@@ -218,7 +218,7 @@ namespace flotsam::continuum
   void
   TwoFluidSolver<dim>::update_kinetic_pressure()
   {
-    Vector owned(owned_s, comm);
+    Vector owned(layout_s->owned_vector());
     for (const auto i : owned_s)
       {
         const double em = std::clamp(double(eps_m(i)), 0., 1.);
@@ -230,7 +230,7 @@ namespace flotsam::continuum
       }
     owned.compress(VectorOperation::insert);
     constraints_s.distribute(owned);
-    p_kinetic = owned;
+    assign(p_kinetic, owned);
   }
 
   template class TwoFluidSolver<2>;

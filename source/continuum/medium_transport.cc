@@ -64,7 +64,7 @@ namespace flotsam::continuum
     // The consistent operator's diagonal over the compact one's on uniform
     // Q1 cells (1/4 in 1D, 3/16 in 2D, 9/64 in 3D).
     const double compact_compaction_share = 0.25 * std::pow(0.75, dim - 1);
-    Vector rhs(owned_s, comm);
+    Vector rhs(layout_s->owned_vector());
     const QGauss<dim>     quad(2);
     FEValues<dim>         fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
@@ -170,8 +170,8 @@ namespace flotsam::continuum
 
     // Compaction stiffness dP*/d eps per node and mobility eps_m/(a_mm m)
     // per node and direction, zero where the medium velocity is prescribed.
-    Vector              node_stiffness(owned_s, comm);
-    std::vector<Vector> mobility(dim, Vector(owned_s, comm));
+    Vector              node_stiffness(layout_s->owned_vector());
+    std::vector<Vector> mobility(dim, layout_s->owned_vector());
     for (const auto i : owned_s)
       if (!constraints_s.is_constrained(i))
         {
@@ -193,21 +193,21 @@ namespace flotsam::continuum
     const CompactionNewtonOperator newton_matrix{matrix_e, scalar_gradient,
                                                  node_stiffness, mobility};
     {
-      Vector eps_now(owned_s, comm);
-      eps_now = eps_m;
+      Vector eps_now(layout_s->owned_vector());
+      assign(eps_now, eps_m);
       newton_matrix.add_compaction(rhs, eps_now);
     }
 
     TrilinosWrappers::PreconditionILU ilu;
     ilu.initialize(matrix_e_preconditioner);
-    Vector solution(owned_s, comm);
-    solution = eps_m;
+    Vector solution(layout_s->owned_vector());
+    assign(solution, eps_m);
     // The mass error of the step is the sum of the residual: solve tightly.
     const unsigned int its =
       solve_gmres(newton_matrix, solution, rhs, ilu, std::min(prm.linear_tolerance, 1e-13));
     clipped_mass_fraction = std::max(clipped_mass_fraction, clip_and_rescale(solution));
     constraints_s.distribute(solution);
-    eps_m = solution;
+    assign(eps_m, solution);
     return its;
   }
 
@@ -252,7 +252,8 @@ namespace flotsam::continuum
   {
     std::map<types::global_dof_index, Point<dim>> points;
     DoFTools::map_dofs_to_support_points(mapping, dof_scalar, points);
-    Vector owned_eps(owned_s, comm), owned_u(owned_v, comm), owned_diagonal(owned_s, comm);
+    Vector owned_eps(layout_s->owned_vector()), owned_u(layout_v->owned_vector()),
+      owned_diagonal(layout_s->owned_vector());
     dealii::Vector<double> velocity(dim);
     for (const auto i : owned_s)
       {
@@ -268,16 +269,16 @@ namespace flotsam::continuum
     owned_u.compress(VectorOperation::insert);
     owned_diagonal.compress(VectorOperation::insert);
     constraints_s.distribute(owned_eps);
-    eps_m = owned_eps;
-    u     = owned_u;
+    assign(eps_m, owned_eps);
+    assign(u, owned_u);
     // (for the lumped volumes)
     update_nodal_closures();
     assemble_momentum_matrix(dt);
-    medium_diagonal = owned_diagonal;
+    assign(medium_diagonal, owned_diagonal);
     double clipped  = 0.;
     for (unsigned int n = 0; n < n_steps; ++n)
       {
-        eps_m_old             = eps_m;
+        assign(eps_m_old, eps_m);
         clipped_mass_fraction = 0.;
         transport_medium_fraction(dt);
         clipped = std::max(clipped, clipped_mass_fraction);

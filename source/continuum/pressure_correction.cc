@@ -37,7 +37,8 @@ namespace flotsam::continuum
     TimerOutput::Scope t(timer, "continuum: pressure matrix");
     // Partial elimination of the drag per node (doc/theory/numerics.md
     // appendix).
-    Vector n_dg(owned_s, comm), n_dm(owned_s, comm), n_amm(owned_s, comm);
+    Vector n_dg(layout_s->owned_vector()), n_dm(layout_s->owned_vector()),
+      n_amm(layout_s->owned_vector());
     for (const auto i : owned_s)
       if (!constraints_s.is_constrained(i))
         {
@@ -66,9 +67,9 @@ namespace flotsam::continuum
         v->compress(VectorOperation::insert);
         constraints_s.distribute(*v);
       }
-    correction_gas    = n_dg;
-    correction_medium = n_dm;
-    medium_diagonal   = n_amm;
+    assign(correction_gas, n_dg);
+    assign(correction_medium, n_dm);
+    assign(medium_diagonal, n_amm);
 
     matrix_p = 0.;
     const QGauss<dim> quad(2);
@@ -125,8 +126,8 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::solve_pressure_correction(const double dt)
   {
     TimerOutput::Scope t(timer, "continuum: pressure");
-    Vector rhs(owned_s, comm);
-    LocalSum rhs_sum(relevant_s);
+    Vector rhs(layout_s->owned_vector());
+    LocalSum rhs_sum(*layout_s);
     const QGauss<dim>     quad(2);
     const QGauss<dim - 1> face_quad(2);
     FEValues<dim>         fv_s(mapping, fe_scalar, quad,
@@ -240,17 +241,17 @@ namespace flotsam::continuum
         }
     rhs_sum.add_to(rhs, constraints_p);
 
-    Vector        solution(owned_s, comm);
+    Vector        solution(layout_s->owned_vector());
     SolverControl control(1000, std::max(prm.linear_tolerance * rhs.l2_norm(), 1e-300));
     SolverCG<Vector> cg(control);
     cg.solve(matrix_p, solution, rhs, pressure_preconditioner);
     constraints_p.distribute(solution);
-    pressure_correction = solution;
+    assign(pressure_correction, solution);
 
-    Vector new_p(owned_s, comm);
-    new_p = p;
+    Vector new_p(layout_s->owned_vector());
+    assign(new_p, p);
     new_p += solution;
-    p = new_p;
+    assign(p, new_p);
     return control.last_step();
   }
 
@@ -259,8 +260,8 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::nodal_gradient(const Vector &f) const
   {
     Vector grad;
-    grad.reinit(owned_v, relevant_v, comm, /*vector_writable=*/true);
-    LocalSum grad_sum(relevant_v);
+    grad = layout_v->owned_vector();
+    LocalSum grad_sum(*layout_v);
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
@@ -297,7 +298,7 @@ namespace flotsam::continuum
         }
     grad_sum.add_to(grad, constraints_vh);
 
-    Vector nodal(owned_v, comm);
+    Vector nodal(layout_v->owned_vector());
     for (const auto i : owned_s)
       if (!constraints_s.is_constrained(i))
         {
@@ -307,8 +308,8 @@ namespace flotsam::continuum
         }
     nodal.compress(VectorOperation::insert);
     constraints_vh.distribute(nodal);
-    Vector result(owned_v, relevant_v, comm);
-    result = nodal;
+    Vector result(layout_v->ghosted_vector());
+    assign(result, nodal);
     return result;
   }
 
@@ -318,8 +319,8 @@ namespace flotsam::continuum
   {
     TimerOutput::Scope t(timer, "continuum: pressure");
     const Vector grad = nodal_gradient(pressure_correction);
-    Vector corrected(owned_v, comm);
-    corrected = u;
+    Vector corrected(layout_v->owned_vector());
+    assign(corrected, u);
     for (const auto i : owned_s)
       if (!constraints_s.is_constrained(i))
         {
@@ -333,7 +334,7 @@ namespace flotsam::continuum
         }
     corrected.compress(VectorOperation::insert);
     constraints_v.distribute(corrected);
-    u = corrected;
+    assign(u, corrected);
   }
 
   template class TwoFluidSolver<2>;

@@ -171,12 +171,12 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::add_fields(DataOut<dim, dim> &data_out) const
   {
     // DataOut keeps a reference, so eps_g lives in the solver.
-    Vector owned_g(owned_s, comm);
+    Vector owned_g(layout_s->owned_vector());
     for (const auto i : owned_s)
       owned_g(i) = 1. - eps_m(i) - sources.eps_p(i);
     owned_g.compress(VectorOperation::insert);
-    gas_fraction_output.reinit(owned_s, relevant_s, comm);
-    gas_fraction_output = owned_g;
+    gas_fraction_output = layout_s->ghosted_vector();
+    assign(gas_fraction_output, owned_g);
     data_out.add_data_vector(dof_scalar, eps_m, "eps_m");
     data_out.add_data_vector(dof_scalar, gas_fraction_output, "eps_g");
     data_out.add_data_vector(dof_scalar, p, "p");

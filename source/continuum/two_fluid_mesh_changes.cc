@@ -105,28 +105,29 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::reinit_after_mesh_change()
   {
     setup_dofs();
-    Vector e(owned_s, comm), pp(owned_s, comm), th(owned_s, comm), pk(owned_s, comm);
-    Vector uu(owned_v, comm), impulse(owned_v, comm);
+    Vector e(layout_s->owned_vector()), pp(layout_s->owned_vector()),
+      th(layout_s->owned_vector()), pk(layout_s->owned_vector());
+    Vector uu(layout_v->owned_vector()), impulse(layout_v->owned_vector());
     std::vector<Vector *> scalars{&e, &pp, &th, &pk};
     transfer_s->interpolate(scalars);
     std::vector<Vector *> velocities{&uu, &impulse};
     transfer_v->interpolate(velocities);
     for (Vector *v : scalars)
       constraints_s.distribute(*v);
-    eps_m = e;
+    assign(eps_m, e);
     build_velocity_constraints();
     constraints_v.distribute(uu);
-    p         = pp;
-    theta     = th;
-    p_kinetic = pk;
-    u         = uu;
+    assign(p, pp);
+    assign(theta, th);
+    assign(p_kinetic, pk);
+    assign(u, uu);
     // A nodal density of a Q1 field: refinement keeps it, and so its
     // integral, exactly; coarsening interpolates, which loses about 1 % of
     // the impulse where particles sit in the merged cells. That defect is
     // put back per component in proportion to |I| m, so that the continua
     // still receive all the particles gave, where they gave it.
     constraints_vh.distribute(impulse);
-    sources.drag_impulse = impulse;
+    assign(sources.drag_impulse, impulse);
     {
       const auto                  after = drag_impulse_integrals();
       std::array<double, 2 * dim> weight{};
@@ -150,7 +151,7 @@ namespace flotsam::continuum
           }
       impulse.compress(VectorOperation::add);
       constraints_vh.distribute(impulse);
-      sources.drag_impulse = impulse;
+      assign(sources.drag_impulse, impulse);
     }
     transfer_s.reset();
     transfer_v.reset();
@@ -163,7 +164,7 @@ namespace flotsam::continuum
     if (mass_after > 0.)
       {
         e *= mass_before_transfer / mass_after;
-        eps_m = e;
+        assign(eps_m, e);
       }
     if (prm.granular_temperature_model == GranularTemperatureModel::pde)
       update_kinetic_pressure();
@@ -196,8 +197,8 @@ namespace flotsam::continuum
   void
   TwoFluidSolver<dim>::resume_from_checkpoint()
   {
-    std::vector<Vector> s(8, Vector(owned_s, comm));
-    std::vector<Vector> v(2, Vector(owned_v, comm));
+    std::vector<Vector> s(8, layout_s->owned_vector());
+    std::vector<Vector> v(2, layout_v->owned_vector());
     std::vector<Vector *> scalars, velocities;
     for (auto &x : s)
       scalars.push_back(&x);

@@ -135,6 +135,8 @@ namespace flotsam::continuum
     owned_v = dof_velocity.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(dof_scalar, relevant_s);
     DoFTools::extract_locally_relevant_dofs(dof_velocity, relevant_v);
+    layout_s = std::make_unique<linear_algebra::VectorLayout>(owned_s, relevant_s, comm);
+    layout_v = std::make_unique<linear_algebra::VectorLayout>(owned_v, relevant_v, comm);
 
     node_velocity_dofs.assign(relevant_s.n_elements(), {});
     for (const auto &cell : dof_scalar.active_cell_iterators())
@@ -190,9 +192,13 @@ namespace flotsam::continuum
                       &medium_diagonal, &pressure_correction, &sources.eps_p,
                       &sources.eps_p_old, &sources.drag_coefficient_gas,
                       &sources.drag_coefficient_medium})
-      v->reinit(owned_s, relevant_s, comm);
+      *v = layout_s->ghosted_vector();
     for (Vector *v : {&u, &u_old, &sources.drag_impulse, &particle_drag_force})
-      v->reinit(owned_v, relevant_v, comm);
+      *v = layout_v->ghosted_vector();
+    // Owned, and on this mesh's partition: an assignment of equal global
+    // size keeps the map of its target, which after a repartition that
+    // kept the number of dofs would be the old one.
+    momentum_rhs_fixed = layout_v->owned_vector();
 
     // The velocity BCs fix the same dofs every step (only the inlet value
     // changes), so one sparsity pattern serves the whole mesh lifetime.
@@ -218,7 +224,7 @@ namespace flotsam::continuum
     // The lumped volumes int phi_i dx of the new mesh, so that the integrals
     // over nodal fields hold before the first step on it (the momentum
     // assembly recomputes them with its other lumped terms).
-    Vector             volume(owned_s, comm);
+    Vector             volume(layout_s->owned_vector());
     const QGauss<dim>  quad(2);
     FEValues<dim>      fv(mapping, fe_scalar, quad, update_values | update_JxW_values);
     dealii::Vector<double> cell_volume(fe_scalar.n_dofs_per_cell());
@@ -236,7 +242,7 @@ namespace flotsam::continuum
         }
     volume.compress(VectorOperation::add);
     constraints_s.distribute(volume);
-    lumped_volume = volume;
+    assign(lumped_volume, volume);
   }
 
   template <int dim>
@@ -360,8 +366,8 @@ namespace flotsam::continuum
   void
   TwoFluidSolver<dim>::set_initial_state()
   {
-    Vector owned_eps(owned_s, comm), owned_p(owned_s, comm);
-    Vector owned_u(owned_v, comm);
+    Vector owned_eps(layout_s->owned_vector()), owned_p(layout_s->owned_vector());
+    Vector owned_u(layout_v->owned_vector());
     sources.eps_p     = 0.;
     sources.eps_p_old = 0.;
     theta             = 0.;
@@ -377,9 +383,9 @@ namespace flotsam::continuum
         constraints_s.distribute(owned_p);
         build_velocity_constraints();
         constraints_v.distribute(owned_u);
-        u     = owned_u;
-        p     = owned_p;
-        eps_m = owned_eps;
+        assign(u, owned_u);
+        assign(p, owned_p);
+        assign(eps_m, owned_eps);
         accept_new_state();
         return;
       }
@@ -409,12 +415,12 @@ namespace flotsam::continuum
     owned_p.compress(VectorOperation::insert);
     owned_u.compress(VectorOperation::insert);
     constraints_s.distribute(owned_eps);
-    eps_m = owned_eps;
+    assign(eps_m, owned_eps);
     build_velocity_constraints();
     constraints_v.distribute(owned_u);
     constraints_s.distribute(owned_p);
-    u = owned_u;
-    p = owned_p;
+    assign(u, owned_u);
+    assign(p, owned_p);
     if (prm.granular_temperature_model == GranularTemperatureModel::pde)
       {
         theta = prm.initial_granular_temperature;
@@ -427,26 +433,26 @@ namespace flotsam::continuum
   void
   TwoFluidSolver<dim>::accept_new_state(const double displaced_share)
   {
-    eps_m_old = eps_m;
-    p_old     = p;
-    u_old     = u;
-    theta_old = theta;
+    assign(eps_m_old, eps_m);
+    assign(p_old, p);
+    assign(u_old, u);
+    assign(theta_old, theta);
     // eps_p_old is the particle volume the continua have made room for:
     // a step displaces the share dt / max(interval, dt) of what is left, so
     // that a shorter (retried) step displaces less, a longer one never
     // more than the particles brought, and over the steps exactly what
     // they brought (doc/theory/momentum_budget.md).
     if (displaced_share >= 1.)
-      sources.eps_p_old = sources.eps_p;
+      assign(sources.eps_p_old, sources.eps_p);
     else
       {
-        Vector owned(owned_s, comm);
-        owned = sources.eps_p_old;
-        Vector change(owned_s, comm);
-        change = sources.eps_p;
+        Vector owned(layout_s->owned_vector());
+        assign(owned, sources.eps_p_old);
+        Vector change(layout_s->owned_vector());
+        assign(change, sources.eps_p);
         change -= owned;
         owned.add(displaced_share, change);
-        sources.eps_p_old = owned;
+        assign(sources.eps_p_old, owned);
       }
   }
 
@@ -487,7 +493,7 @@ namespace flotsam::continuum
     // What the step received, f + A (u^n - u^{n+1}) per unit volume, as the
     // momentum budget counts it: at the unconstrained nodes, with the
     // hanging ones interpolated.
-    Vector impulse(owned_v, comm);
+    Vector impulse(layout_v->owned_vector());
     for (const auto i : owned_s)
       if (!constraints_s.is_constrained(i))
         {
@@ -503,7 +509,7 @@ namespace flotsam::continuum
         }
     impulse.compress(VectorOperation::insert);
     constraints_vh.distribute(impulse);
-    sources.drag_impulse = impulse;
+    assign(sources.drag_impulse, impulse);
   }
 
   template <int dim>
@@ -525,14 +531,26 @@ namespace flotsam::continuum
 
   template <int dim>
   void
+  TwoFluidSolver<dim>::assign(Vector &to, const Vector &from) const
+  {
+    if (to.size() != from.size())
+      to = from;
+    else if (from.size() == dof_scalar.n_dofs())
+      layout_s->assign(to, from);
+    else
+      layout_v->assign(to, from);
+  }
+
+  template <int dim>
+  void
   TwoFluidSolver<dim>::restore_old_state()
   {
-    eps_m = eps_m_old;
-    p     = p_old;
-    u     = u_old;
+    assign(eps_m, eps_m_old);
+    assign(p, p_old);
+    assign(u, u_old);
     if (prm.granular_temperature_model == GranularTemperatureModel::pde)
       {
-        theta = theta_old;
+        assign(theta, theta_old);
         update_kinetic_pressure();
       }
   }
@@ -580,10 +598,10 @@ namespace flotsam::continuum
   {
     StepReport report;
     {
-      Vector force(owned_v, comm);
-      force = sources.drag_impulse;
+      Vector force(layout_v->owned_vector());
+      assign(force, sources.drag_impulse);
       force *= 1. / source_interval(dt);
-      particle_drag_force = force;
+      assign(particle_drag_force, force);
     }
     Vector     previous_eps(eps_m), previous_u(u), previous_theta(theta);
     clipped_mass_fraction = 0.;
@@ -593,9 +611,9 @@ namespace flotsam::continuum
     for (unsigned int k = 1; k <= prm.max_nonlinear_iterations; ++k)
       {
         report.nonlinear_iterations = k;
-        previous_eps   = eps_m;
-        previous_u     = u;
-        previous_theta = theta;
+        assign(previous_eps, eps_m);
+        assign(previous_u, u);
+        assign(previous_theta, theta);
         try
           {
             if (k == 1)

@@ -71,7 +71,7 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::update_nodal_closures()
   {
     TimerOutput::Scope t(timer, "continuum: closures");
-    Vector owned(owned_s, comm);
+    Vector owned(layout_s->owned_vector());
     const double eps_g_star = prm.packed_void_fraction();
     for (const auto i : owned_s)
       owned(i) = p_kinetic(i) +
@@ -79,7 +79,7 @@ namespace flotsam::continuum
                                                eps_g_star);
     owned.compress(VectorOperation::insert);
     constraints_s.distribute(owned);
-    solid_pressure = owned;
+    assign(solid_pressure, owned);
   }
 
   template <int dim>
@@ -90,13 +90,13 @@ namespace flotsam::continuum
     build_velocity_constraints();
     matrix_v = 0.;
     constrained_rows.clear();
-    Vector rhs(owned_v, comm);
+    Vector rhs(layout_v->owned_vector());
     // Lumped integrals of the nodes, assembled over ghost boundaries.
     Vector vol, a_g, a_m, drag, th, pk;
     for (Vector *v : {&vol, &a_g, &a_m, &drag, &th, &pk})
-      v->reinit(owned_s, relevant_s, comm, /*vector_writable=*/true);
-    LocalSum sum_vol(relevant_s), sum_ag(relevant_s), sum_am(relevant_s),
-      sum_drag(relevant_s), sum_th(relevant_s), sum_pk(relevant_s);
+      *v = layout_s->owned_vector();
+    LocalSum sum_vol(*layout_s), sum_ag(*layout_s), sum_am(*layout_s),
+      sum_drag(*layout_s), sum_th(*layout_s), sum_pk(*layout_s);
 
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
@@ -316,8 +316,9 @@ namespace flotsam::continuum
     sum_pk.add_to(pk, constraints_s);
 
     // Nodal values per unit volume (hanging nodes interpolated).
-    Vector n_ag(owned_s, comm), n_am(owned_s, comm), n_beta(owned_s, comm),
-      n_th(owned_s, comm), n_pk(owned_s, comm), n_vol(owned_s, comm);
+    Vector n_ag(layout_s->owned_vector()), n_am(layout_s->owned_vector()),
+      n_beta(layout_s->owned_vector()), n_th(layout_s->owned_vector()),
+      n_pk(layout_s->owned_vector()), n_vol(layout_s->owned_vector());
     for (const auto i : owned_s)
       if (!constraints_s.is_constrained(i))
         {
@@ -334,19 +335,19 @@ namespace flotsam::continuum
         v->compress(VectorOperation::insert);
         constraints_s.distribute(*v);
       }
-    lumped_volume  = n_vol;
-    inertia_gas    = n_ag;
-    inertia_medium = n_am;
-    beta_gm        = n_beta;
+    assign(lumped_volume, n_vol);
+    assign(inertia_gas, n_ag);
+    assign(inertia_medium, n_am);
+    assign(beta_gm, n_beta);
     // With the PDE, Theta is a state and P_kin follows it node by node
     // (update_kinetic_pressure); otherwise both are closures of t^n.
     if (!granular_temperature_pde)
       {
-        theta     = n_th;
-        p_kinetic = n_pk;
+        assign(theta, n_th);
+        assign(p_kinetic, n_pk);
       }
 
-    momentum_rhs_fixed = rhs;
+    assign(momentum_rhs_fixed, rhs);
     momentum_preconditioner.initialize(matrix_v);
     momentum_diagonal = std::make_unique<Epetra_Vector>(matrix_v.trilinos_matrix().RowMap());
     matrix_v.trilinos_matrix().ExtractDiagonalCopy(*momentum_diagonal);
@@ -478,8 +479,8 @@ namespace flotsam::continuum
   {
     constexpr unsigned int n_nodes = 1u << dim;
     Vector defect;
-    defect.reinit(owned_s, relevant_s, comm, /*vector_writable=*/true);
-    LocalSum defect_sum(relevant_s);
+    defect = layout_s->owned_vector();
+    LocalSum defect_sum(*layout_s);
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
@@ -554,7 +555,7 @@ namespace flotsam::continuum
   {
     TimerOutput::Scope t(timer, "continuum: momentum");
     Vector rhs(momentum_rhs_fixed);
-    LocalSum rhs_sum(relevant_v);
+    LocalSum rhs_sum(*layout_v);
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
@@ -589,13 +590,13 @@ namespace flotsam::continuum
       add_medium_continuity_defect(dt, rhs_sum);
     rhs_sum.add_to(rhs, constraints_v);
 
-    Vector solution(owned_v, comm);
-    solution = u;
+    Vector solution(layout_v->owned_vector());
+    assign(solution, u);
     const unsigned int its = solve_gmres(matrix_v, solution, rhs,
                                          momentum_preconditioner,
                                          prm.linear_tolerance);
     constraints_v.distribute(solution);
-    u = solution;
+    assign(u, solution);
     return its;
   }
 

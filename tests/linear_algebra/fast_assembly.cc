@@ -25,6 +25,8 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include "linear_algebra_test_tools.h"
+
 #include <flotsam/linear_algebra/cell_matrix_scatter.h>
 
 #include <cmath>
@@ -35,28 +37,14 @@ using namespace dealii;
 
 namespace
 {
-  unsigned int n_failed = 0;
-
-  void
-  check(const bool pass, const std::string &what, MPI_Comm comm)
-  {
-    n_failed += pass ? 0 : 1;
-    if (Utilities::MPI::this_mpi_process(comm) == 0)
-      std::cout << (pass ? "PASS " : "FAIL ") << what << std::endl;
-  }
+  using test::check;
 
   template <int dim>
   void
   run(MPI_Comm comm)
   {
     parallel::distributed::Triangulation<dim> tria(comm);
-    GridGenerator::hyper_cube(tria);
-    tria.refine_global(dim == 2 ? 4 : 2);
-    // Hanging nodes: refine the cells of one corner once more.
-    for (const auto &cell : tria.active_cell_iterators())
-      if (cell->is_locally_owned() && cell->center()[0] < 0.3 && cell->center()[1] < 0.4)
-        cell->set_refine_flag();
-    tria.execute_coarsening_and_refinement();
+    test::make_mesh_with_hanging_nodes(tria);
 
     FE_Q<dim>       fe(1);
     DoFHandler<dim> dof(tria);
@@ -167,7 +155,5 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   run<2>(MPI_COMM_WORLD);
   run<3>(MPI_COMM_WORLD);
-  if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
-    std::cout << (n_failed == 0 ? "all checks passed" : "SOME CHECKS FAILED") << std::endl;
-  return n_failed == 0 ? 0 : 1;
+  return test::finish(MPI_COMM_WORLD);
 }

@@ -24,6 +24,7 @@
 #include <flotsam/continuum/two_fluid_parameters.h>
 #include <flotsam/core/bed_geometry.h>
 #include <flotsam/linear_algebra/cell_matrix_scatter.h>
+#include <flotsam/linear_algebra/vector_layout.h>
 
 #include <array>
 #include <memory>
@@ -435,6 +436,12 @@ namespace flotsam::continuum
     dealii::FESystem<dim>   fe_velocity; // gas 0..dim-1, medium dim..2dim-1
     dealii::DoFHandler<dim> dof_scalar, dof_velocity;
     dealii::IndexSet        owned_s, relevant_s, owned_v, relevant_v;
+    // Every vector of the step is made from these (one map per layout)
+    // and crosses between owned and ghosted through them.
+    std::unique_ptr<linear_algebra::VectorLayout> layout_s, layout_v;
+    // to = from through the layout of their size (scalar or velocity).
+    void
+    assign(Vector &to, const Vector &from) const;
 
     dealii::AffineConstraints<double> constraints_s;   // hanging nodes
     dealii::AffineConstraints<double> constraints_p;   // + p' = 0 at outlet
