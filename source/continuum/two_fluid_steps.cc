@@ -19,6 +19,7 @@
 #include <flotsam/continuum/two_fluid_solver.h>
 
 #include "discrete_operators.h"
+#include "momentum_terms.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,7 +30,6 @@ namespace flotsam::continuum
 
   using internal::add_graph_viscosity;
   using internal::gradient_at;
-  using internal::kinetic_theory_dilute_limit;
   using internal::LocalSum;
   using internal::solve_gmres;
   using internal::value_at;
@@ -109,11 +109,7 @@ namespace flotsam::continuum
     dealii::Vector<double> cell_rhs(n_v), l_vol(n_s), l_ag(n_s), l_am(n_s),
       l_drag(n_s), l_th(n_s), l_pk(n_s);
     std::vector<types::global_dof_index> dofs_s(n_s), dofs_v(n_v);
-    std::vector<double>                  e_q(n_q), ep_q(n_q), th_q(n_q);
-    std::vector<Tensor<1, dim>>          ug_q(n_q), um_q(n_q);
-    std::vector<Tensor<2, dim>>          gug_q(n_q), gum_q(n_q);
-    std::array<double, 1u << dim>         e_v, ep_v, th_v;
-    std::array<Tensor<1, dim>, 1u << dim> ug_v, um_v;
+    internal::MomentumCellFields<dim>    fields(n_q);
     const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
                  *th_l = local_values(theta), *u_l = local_values(u),
                  *u_old_l = local_values(u_old),
@@ -130,9 +126,8 @@ namespace flotsam::continuum
         local_dof[vertex[i]][comp[i]] = i;
       }
 
-    const auto  &m          = prm.medium;
-    const double eps_g_star = prm.packed_void_fraction();
-    const double eps_g_min  = eps_g_star - prm.packing_tolerance;
+    const auto  &m         = prm.medium;
+    const double eps_g_min = prm.packed_void_fraction() - prm.packing_tolerance;
     const bool   granular_temperature_pde =
       prm.granular_temperature_model == GranularTemperatureModel::pde;
     const bool johnson_jackson = prm.wall_model == MediumWallModel::johnson_jackson;
@@ -149,29 +144,8 @@ namespace flotsam::continuum
           cell->get_dof_indices(dofs_s);
           vcell->get_dof_indices(dofs_v);
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
-          for (unsigned int v = 0; v < n_s; ++v)
-            {
-              const unsigned int k = lid[v];
-              e_v[v]  = e_l[k];
-              ep_v[v] = ep_l[k];
-              th_v[v] = th_l[k];
-              const auto &vl = node_velocity_lids[k];
-              for (unsigned int a = 0; a < dim; ++a)
-                {
-                  ug_v[v][a] = u_l[vl[a]];
-                  um_v[v][a] = u_l[vl[dim + a]];
-                }
-            }
-          for (unsigned int q = 0; q < n_q; ++q)
-            {
-              e_q[q]   = value_at(fv_s, e_v, q);
-              ep_q[q]  = value_at(fv_s, ep_v, q);
-              th_q[q]  = value_at(fv_s, th_v, q);
-              ug_q[q]  = value_at(fv_s, ug_v, q);
-              um_q[q]  = value_at(fv_s, um_v, q);
-              gug_q[q] = gradient_at(fv_s, ug_v, q);
-              gum_q[q] = gradient_at(fv_s, um_v, q);
-            }
+          fields.gather(lid, node_velocity_lids, e_l, ep_l, th_l, u_l);
+          fields.evaluate(fv_s);
 
           cell_matrix = 0.;
           conv_g      = 0.;
@@ -183,48 +157,18 @@ namespace flotsam::continuum
           for (unsigned int q = 0; q < n_q; ++q)
             {
               const double JxW   = fv_s.JxW(q);
-              const double em    = std::clamp(e_q[q], 0., 1.);
+              const double em    = std::clamp(fields.eps_m[q], 0., 1.);
               const double e_eff = std::max(em, prm.dilute_limit);
-              const double eg    = std::max(1. - em - ep_q[q], eps_g_min);
+              const double eg    = std::max(1. - em - fields.eps_p[q], eps_g_min);
               const double beta  = closures::gidaspow_beta(
-                eg, e_eff, (ug_q[q] - um_q[q]).norm(), m.diameter, prm.gas,
+                eg, e_eff, (fields.u_g[q] - fields.u_m[q]).norm(), m.diameter, prm.gas,
                 prm.drag_switch);
-
-              const double g0 = closures::radial_distribution_function(em, m);
-              double theta_q = 0., p_kin = 0., mu_m = 0., lambda_m = 0.;
-              if (em < kinetic_theory_dilute_limit)
-                ; // no medium stress in the freeboard (see below)
-              else if (prm.granular_temperature_model ==
-                       GranularTemperatureModel::algebraic)
-                {
-                  const auto s = closures::algebraic_granular_temperature<dim>(
-                    em, g0, gum_q[q], m);
-                  theta_q  = s.theta;
-                  p_kin    = s.p_kin;
-                  mu_m     = s.mu;
-                  lambda_m = s.lambda;
-                }
-              else
-                {
-                  theta_q = granular_temperature_pde ?
-                              std::max(th_q[q], 0.) :
-                              prm.constant_granular_temperature;
-                  p_kin   = closures::lun_granular_pressure(em, theta_q, g0, m);
-                  // Lun's mu* and kappa* take beta_gm / eps_m.
-                  const auto c = closures::lun_transport_coefficients(
-                    em, theta_q, g0, beta / e_eff, m);
-                  mu_m     = em > 0. ? c.mu : 0.;
-                  lambda_m = em > 0. ? c.lambda : 0.;
-                }
-              const double mu_fr = closures::schaeffer_frictional_viscosity(
-                closures::frictional_pressure(1. - em - ep_q[q], eps_g_star),
-                closures::deviatoric_strain_rate_invariant<dim>(gum_q[q]),
-                prm.friction_angle);
+              const internal::MediumStress medium = internal::medium_stress<dim>(
+                prm, em, e_eff, fields.eps_p[q], fields.theta[q], beta, fields.grad_u_m[q]);
               const double mu_g     = eg * prm.gas.viscosity;
               const double lambda_g = -2. / 3. * mu_g;
-              mu_m += mu_fr;
 
-
+              // Lumped nodal integrals: volume, inertia, drag, Theta, P_kin.
               for (unsigned int v = 0; v < n_s; ++v)
                 {
                   const double phi = fv_s.shape_value(v, q);
@@ -232,39 +176,15 @@ namespace flotsam::continuum
                   l_ag[v] += eg * prm.gas.density * phi * JxW / dt;
                   l_am[v] += e_eff * m.density * phi * JxW / dt;
                   l_drag[v] += beta * phi * JxW;
-                  l_th[v] += theta_q * phi * JxW;
-                  l_pk[v] += p_kin * phi * JxW;
-                  for (unsigned int w = 0; w < n_s; ++w)
-                    {
-                      const Tensor<1, dim> grad_w = fv_s.shape_grad(w, q);
-                      conv_g(v, w) +=
-                        phi * eg * prm.gas.density * (ug_q[q] * grad_w) * JxW;
-                      conv_m(v, w) +=
-                        phi * e_eff * m.density * (um_q[q] * grad_w) * JxW;
-                    }
+                  l_th[v] += medium.theta * phi * JxW;
+                  l_pk[v] += medium.p_kin * phi * JxW;
                 }
-
-              // The shape function of component a (of either phase) at
-              // vertex v is e_a phi_v: its symmetric gradient is
-              // S = (e_a (x) g_v + g_v (x) e_a)/2 and its divergence g_v[a],
-              // so S_i : S_j = (delta_ab g_v.g_w + g_v[b] g_w[a])/2.
-              for (unsigned int i = 0; i < n_v; ++i)
-                {
-                  const bool            is_gas = comp[i] < dim;
-                  const unsigned int    a      = comp[i] % dim;
-                  const Tensor<1, dim> &g_v    = fv_s.shape_grad(vertex[i], q);
-                  const double two_mu = 2. * (is_gas ? mu_g : mu_m) * JxW;
-                  const double lambda = (is_gas ? lambda_g : lambda_m) * JxW;
-                  for (unsigned int j = 0; j < n_v; ++j)
-                    if ((comp[j] < dim) == is_gas)
-                      {
-                        const unsigned int    b   = comp[j] % dim;
-                        const Tensor<1, dim> &g_w = fv_s.shape_grad(vertex[j], q);
-                        const double          SS =
-                          0.5 * ((a == b ? g_v * g_w : 0.) + g_v[b] * g_w[a]);
-                        cell_matrix(i, j) += two_mu * SS + lambda * g_v[a] * g_w[b];
-                      }
-                }
+              internal::add_convection(conv_g, fv_s, q, eg, prm.gas.density,
+                                       fields.u_g[q], JxW);
+              internal::add_convection(conv_m, fv_s, q, e_eff, m.density,
+                                       fields.u_m[q], JxW);
+              internal::add_viscous_stress(cell_matrix, fv_s, q, comp, vertex, mu_g,
+                                           lambda_g, medium.mu, medium.lambda, JxW);
             }
 
           add_graph_viscosity(conv_g);

@@ -1,0 +1,248 @@
+// The terms of the momentum assembly, each alone on one cell
+// (source/continuum/momentum_terms.h, doc/theory/two_fluid.md), in 2D and
+// 3D, on a Q1 cell stretched into a box (QGauss(2) integrates the linear
+// fields below exactly there):
+// - viscous stress: the energy u^T K u of a velocity field is
+//   int 2 mu S(u):S(u) + lambda (div u)^2: zero for a translation and a
+//   rigid rotation (no stress without strain), mu |cell| for the shear
+//   u = (y, 0, ...), (2 mu dim + lambda dim^2) |cell| for the dilation
+//   u = x (zero for the gas in 3D: lambda = -2/3 mu); each phase with its own viscosities and no coupling between them;
+// - convection: phi_v eps rho (u . grad phi_w) applied to a constant is
+//   zero (no convection of a uniform field), and to f = x it sums to
+//   eps rho u_x |cell|;
+// - the medium's stress: none below the dilute limit (the freeboard) nor
+//   friction above the packed void fraction's gas; Theta never negative
+//   with the PDE's state, the given value with the constant model; with
+//   the algebraic model the closures' values plus Schaeffer's friction.
+// Tolerances: 1e-12 relative (exact arithmetic up to round-off).
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q.h>
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/tria.h>
+
+#include <flotsam/simulation/parameters.h>
+
+#include "../../source/continuum/momentum_terms.h"
+#include "../closures/closure_check.h"
+
+#include <functional>
+#include <sstream>
+
+using namespace dealii;
+namespace continuum = flotsam::continuum;
+namespace closures  = flotsam::closures;
+using closure_check::check;
+using closure_check::check_true;
+
+namespace
+{
+  // |measured| <= tolerance scale, printed without the round-off digits.
+  void
+  check_small(const std::string &what, const double measured, const double scale)
+  {
+    std::ostringstream bound;
+    bound << std::scientific << std::setprecision(2) << 1e-12 * scale;
+    check_true(what + " (|value| <= " + bound.str() + ")",
+               std::abs(measured) <= 1e-12 * scale);
+  }
+
+  template <int dim>
+  void
+  test_cell()
+  {
+    std::cout << "-- " << dim << "D --" << std::endl;
+    Triangulation<dim> tria;
+    Point<dim>         lower, upper;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        lower[d] = 0.1 * d;
+        upper[d] = lower[d] + 0.3 + 0.2 * d;
+      }
+    GridGenerator::hyper_rectangle(tria, lower, upper);
+    const double       volume = tria.begin_active()->measure();
+    const FE_Q<dim>    fe_scalar(1);
+    const FESystem<dim> fe_velocity(FE_Q<dim>(1), 2 * dim);
+    const MappingQ<dim> mapping(1);
+    const QGauss<dim>   quad(2);
+    FEValues<dim>       fv(mapping, fe_scalar, quad,
+                     update_values | update_gradients | update_JxW_values |
+                       update_quadrature_points);
+    fv.reinit(tria.begin_active());
+    const unsigned int        n_v = fe_velocity.n_dofs_per_cell();
+    const unsigned int        n_s = fe_scalar.n_dofs_per_cell();
+    std::vector<unsigned int> comp(n_v), vertex(n_v);
+    for (unsigned int i = 0; i < n_v; ++i)
+      {
+        comp[i]   = fe_velocity.system_to_component_index(i).first;
+        vertex[i] = fe_velocity.system_to_component_index(i).second;
+      }
+    const auto &vertices = [&](const unsigned int v) {
+      return tria.begin_active()->vertex(v);
+    };
+
+    // Viscous stress, gas mu_g, lambda_g and medium mu_m, lambda_m.
+    const double       mu_g = 1.8e-5, lambda_g = -2. / 3. * mu_g, mu_m = 0.7, lambda_m = 0.25;
+    FullMatrix<double> K(n_v, n_v);
+    for (unsigned int q = 0; q < quad.size(); ++q)
+      continuum::internal::add_viscous_stress(K, fv, q, comp, vertex, mu_g, lambda_g, mu_m,
+                                              lambda_m, fv.JxW(q));
+    // The velocity field of one phase (the other at rest) at the dofs.
+    const auto energy = [&](const bool gas,
+                            const std::function<Tensor<1, dim>(const Point<dim> &)> &u) {
+      Vector<double> x(n_v), Kx(n_v);
+      for (unsigned int i = 0; i < n_v; ++i)
+        if ((comp[i] < dim) == gas)
+          x[i] = u(vertices(vertex[i]))[comp[i] % dim];
+      K.vmult(Kx, x);
+      return x * Kx;
+    };
+    for (const bool gas : {true, false})
+      {
+        const std::string phase = gas ? "gas" : "medium";
+        const double      mu = gas ? mu_g : mu_m, lambda = gas ? lambda_g : lambda_m;
+        check_small(phase + ": stress energy of a translation",
+                    energy(gas, [](const Point<dim> &) {
+                      Tensor<1, dim> u;
+                      for (unsigned int d = 0; d < dim; ++d)
+                        u[d] = 1. + d;
+                      return u;
+                    }),
+                    mu * volume);
+        check_small(phase + ": stress energy of a rigid rotation",
+                    energy(gas, [](const Point<dim> &p) {
+                      Tensor<1, dim> u;
+                      u[0] = -p[1];
+                      u[1] = p[0];
+                      return u;
+                    }),
+                    mu * volume);
+        check(phase + ": stress energy of the shear u = (y, 0) / mu |cell|",
+              energy(gas,
+                     [](const Point<dim> &p) {
+                       Tensor<1, dim> u;
+                       u[0] = p[1];
+                       return u;
+                     }) /
+                (mu * volume),
+              1., 1e-12);
+        const double dilation =
+          energy(gas, [](const Point<dim> &p) { return Tensor<1, dim>(p); });
+        const double expected = (2. * mu * dim + lambda * dim * dim) * volume;
+        // The gas's lambda = -2/3 mu (no bulk viscosity): in 3D a uniform
+        // dilation has no viscous stress at all.
+        if (std::abs(expected) <= 1e-12 * mu * volume)
+          check_small(phase + ": stress energy of the dilation u = x (Stokes: none in 3D)",
+                      dilation, mu * volume);
+        else
+          check(phase +
+                  ": stress energy of the dilation u = x / ((2 mu dim + lambda dim^2) |cell|)",
+                dilation / expected, 1., 1e-12);
+      }
+    // No coupling between the phases through the stress.
+    double coupling = 0., largest = 0.;
+    for (unsigned int i = 0; i < n_v; ++i)
+      for (unsigned int j = 0; j < n_v; ++j)
+        {
+          largest = std::max(largest, std::abs(K(i, j)));
+          if ((comp[i] < dim) != (comp[j] < dim))
+            coupling = std::max(coupling, std::abs(K(i, j)));
+        }
+    check_small("largest gas-medium entry of the stress matrix", coupling, largest);
+
+    // Convection of phase fraction 0.4, density 4200, velocity u.
+    Tensor<1, dim> u;
+    for (unsigned int d = 0; d < dim; ++d)
+      u[d] = 0.3 - 0.2 * d;
+    FullMatrix<double> C(n_s, n_s);
+    for (unsigned int q = 0; q < quad.size(); ++q)
+      continuum::internal::add_convection(C, fv, q, 0.4, 4200., u, fv.JxW(q));
+    Vector<double> ones(n_s), f(n_s), Cf(n_s);
+    for (unsigned int v = 0; v < n_s; ++v)
+      {
+        ones[v] = 1.;
+        f[v]    = vertices(v)[0];
+      }
+    C.vmult(Cf, ones);
+    check_small("convection of a constant (largest entry)", Cf.linfty_norm(),
+                0.4 * 4200. * u.norm() * volume);
+    C.vmult(Cf, f);
+    check("convection of f = x, summed, / (eps rho u_x |cell|)",
+          Cf.mean_value() * n_s / (0.4 * 4200. * u[0] * volume), 1., 1e-12);
+
+    // The medium's stress at a point.
+    // The defaults of the input (magnetite of 0.2 mm packed at 0.6, 30 deg).
+    continuum::TwoFluidParameters prm;
+    {
+      ParameterHandler handler;
+      flotsam::Parameters::declare_parameters(handler);
+      flotsam::Parameters all;
+      all.parse_parameters(handler);
+      prm = all.fluid;
+    }
+    Tensor<2, dim> grad_u;
+    grad_u[0][1] = 2.;
+    grad_u[1][0] = 0.5;
+    const double beta = 1e4;
+    for (const auto model : {continuum::GranularTemperatureModel::algebraic,
+                             continuum::GranularTemperatureModel::pde,
+                             continuum::GranularTemperatureModel::constant})
+      {
+        prm.granular_temperature_model    = model;
+        prm.constant_granular_temperature = 3e-4;
+        const std::string name =
+          model == continuum::GranularTemperatureModel::algebraic ? "algebraic" :
+          model == continuum::GranularTemperatureModel::pde       ? "pde" :
+                                                                    "constant";
+        const auto freeboard = continuum::internal::medium_stress<dim>(
+          prm, 5e-5, prm.dilute_limit, 0., 1e-3, beta, grad_u);
+        check_true(name + ": no medium stress in the freeboard (eps_m = 5e-5)",
+                   freeboard.theta == 0. && freeboard.p_kin == 0. && freeboard.mu == 0. &&
+                     freeboard.lambda == 0.);
+        // Looser than packed: kinetic stress, no friction.
+        const auto loose = continuum::internal::medium_stress<dim>(prm, 0.45, 0.45, 0.05,
+                                                                   -1e-6, beta, grad_u);
+        if (model == continuum::GranularTemperatureModel::pde)
+          check_true("pde: a negative nodal Theta gives Theta = 0 and P_kin = 0",
+                     loose.theta == 0. && loose.p_kin == 0.);
+        if (model == continuum::GranularTemperatureModel::constant)
+          check("constant: Theta [m^2/s^2]", loose.theta, 3e-4, 1e-15);
+        if (model == continuum::GranularTemperatureModel::algebraic)
+          {
+            const double g0 = closures::radial_distribution_function(0.45, prm.medium);
+            const auto   a =
+              closures::algebraic_granular_temperature<dim>(0.45, g0, grad_u, prm.medium);
+            check("algebraic: Theta as the closure's [m^2/s^2]", loose.theta, a.theta, 1e-15);
+            check("algebraic: mu as the closure's (no friction below packing) [Pa s]",
+                  loose.mu, a.mu, 1e-15);
+            // At packing (eps_g below eps_g*) Schaeffer's friction adds.
+            const auto packed = continuum::internal::medium_stress<dim>(
+              prm, 0.58, 0.58, 0.03, 0., beta, grad_u);
+            const double g0p = closures::radial_distribution_function(0.58, prm.medium);
+            const auto   ap =
+              closures::algebraic_granular_temperature<dim>(0.58, g0p, grad_u, prm.medium);
+            const double friction = closures::schaeffer_frictional_viscosity(
+              closures::frictional_pressure(1. - 0.58 - 0.03, prm.packed_void_fraction()),
+              closures::deviatoric_strain_rate_invariant<dim>(grad_u), prm.friction_angle);
+            check_true("algebraic: friction at packing is > 0", friction > 0.);
+            check("algebraic: mu at packing = closure + friction [Pa s]", packed.mu,
+                  ap.mu + friction, 1e-15);
+          }
+      }
+  }
+} // namespace
+
+int
+main()
+{
+  test_cell<2>();
+  test_cell<3>();
+  std::cout << (closure_check::n_failed == 0 ? "all checks passed" : "CHECKS FAILED")
+            << std::endl;
+  return closure_check::n_failed == 0 ? 0 : 1;
+}
