@@ -1,6 +1,8 @@
-// The terms of the two momentum equations on one cell, one function each
-// (doc/theory/two_fluid.md), for the momentum assembly. Private to
-// source/continuum.
+// The terms of the two momentum equations integrated at the quadrature
+// points of a cell (doc/theory/two_fluid.md), apart so that each can be
+// read and tested alone (tests/continuum/momentum_terms); the lumped
+// inertia, drag and particle terms stay in the assembly, which sums them
+// per node. Private to source/continuum.
 #ifndef flotsam_source_continuum_momentum_terms_h
 #define flotsam_source_continuum_momentum_terms_h
 
@@ -10,7 +12,6 @@
 
 #include <deal.II/lac/full_matrix.h>
 
-#include <flotsam/closures/drag.h>
 #include <flotsam/closures/kinetic_theory.h>
 #include <flotsam/continuum/two_fluid_parameters.h>
 
@@ -22,9 +23,9 @@
 
 namespace flotsam::continuum::internal
 {
-  // The fields of the momentum equations on a cell: gathered once from the
-  // local (ghosted) arrays at its vertices, then evaluated at the quadrature
-  // points.
+  // The fields of the momentum equations on a cell, read once from the
+  // local (ghosted) arrays and evaluated at every quadrature point, so that
+  // the terms share them.
   template <int dim>
   struct MomentumCellFields
   {
@@ -108,7 +109,7 @@ namespace flotsam::continuum::internal
     const double g0 = closures::radial_distribution_function(em, m);
     MediumStress s;
     if (em < kinetic_theory_dilute_limit)
-      ; // no medium stress in the freeboard
+      ; // no kinetic stress below the dilute limit
     else if (prm.granular_temperature_model == GranularTemperatureModel::algebraic)
       {
         const auto a = closures::algebraic_granular_temperature<dim>(em, g0, grad_u_m, m);
@@ -125,8 +126,8 @@ namespace flotsam::continuum::internal
         s.p_kin = closures::lun_granular_pressure(em, s.theta, g0, m);
         // Lun's mu* and kappa* take beta_gm / eps_m.
         const auto c = closures::lun_transport_coefficients(em, s.theta, g0, beta / e_eff, m);
-        s.mu     = em > 0. ? c.mu : 0.;
-        s.lambda = em > 0. ? c.lambda : 0.;
+        s.mu     = c.mu;
+        s.lambda = c.lambda;
       }
     const double mu_friction = closures::schaeffer_frictional_viscosity(
       closures::frictional_pressure(1. - em - eps_p, prm.packed_void_fraction()),

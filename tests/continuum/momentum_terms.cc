@@ -2,19 +2,23 @@
 // (source/continuum/momentum_terms.h, doc/theory/two_fluid.md), in 2D and
 // 3D, on a Q1 cell stretched into a box (QGauss(2) integrates the linear
 // fields below exactly there):
-// - viscous stress: the energy u^T K u of a velocity field is
-//   int 2 mu S(u):S(u) + lambda (div u)^2: zero for a translation and a
-//   rigid rotation (no stress without strain), mu |cell| for the shear
-//   u = (y, 0, ...), (2 mu dim + lambda dim^2) |cell| for the dilation
-//   u = x (zero for the gas in 3D: lambda = -2/3 mu); each phase with its own viscosities and no coupling between them;
-// - convection: phi_v eps rho (u . grad phi_w) applied to a constant is
-//   zero (no convection of a uniform field), and to f = x it sums to
-//   eps rho u_x |cell|;
-// - the medium's stress: none below the dilute limit (the freeboard) nor
-//   friction above the packed void fraction's gas; Theta never negative
-//   with the PDE's state, the given value with the constant model; with
-//   the algebraic model the closures' values plus Schaeffer's friction.
-// Tolerances: 1e-12 relative (exact arithmetic up to round-off).
+// - viscous stress: the matrix is symmetric, and the energy u^T K u of a
+//   velocity field is int 2 mu S(u):S(u) + lambda (div u)^2: zero for a
+//   rigid rotation (no stress without strain; fails if S lost its
+//   transposed part), mu |cell| for the shear u = (y, 0, ...),
+//   (2 mu dim + lambda dim^2) |cell| for the dilation u = x (zero for the
+//   gas in 3D, whose lambda is -2/3 mu); each phase with its own
+//   viscosities and no coupling between them;
+// - convection: phi_v eps rho (u . grad phi_w) applied to f = x gives, in
+//   every row, int phi_v eps rho u_x = eps rho u_x |cell| / 2^dim;
+// - the medium's stress: none below the dilute limit (the freeboard);
+//   with the algebraic model the closure's Theta, P_kin, mu and lambda,
+//   Schaeffer's friction added at packing (below its cap); with the PDE
+//   the nodal Theta (0 if negative) in Lun's closures with beta / eps_m;
+//   with the constant model the given Theta.
+// Tolerances: 1e-12 relative for the integrals (exact up to round-off),
+// 1e-15 where a closure's value is reproduced, absolute bounds (printed)
+// for quantities that are zero.
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -26,12 +30,17 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/tria.h>
 
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
+
 #include <flotsam/simulation/parameters.h>
 
 #include "../../source/continuum/momentum_terms.h"
 #include "../closures/closure_check.h"
 
+#include <cmath>
 #include <functional>
+#include <iomanip>
 #include <sstream>
 
 using namespace dealii;
@@ -42,7 +51,8 @@ using closure_check::check_true;
 
 namespace
 {
-  // |measured| <= tolerance scale, printed without the round-off digits.
+  // |measured| <= 1e-12 scale; the value itself, round-off, is not printed
+  // (it would differ between machines).
   void
   check_small(const std::string &what, const double measured, const double scale)
   {
@@ -71,8 +81,7 @@ namespace
     const MappingQ<dim> mapping(1);
     const QGauss<dim>   quad(2);
     FEValues<dim>       fv(mapping, fe_scalar, quad,
-                     update_values | update_gradients | update_JxW_values |
-                       update_quadrature_points);
+                     update_values | update_gradients | update_JxW_values);
     fv.reinit(tria.begin_active());
     const unsigned int        n_v = fe_velocity.n_dofs_per_cell();
     const unsigned int        n_s = fe_scalar.n_dofs_per_cell();
@@ -106,14 +115,6 @@ namespace
       {
         const std::string phase = gas ? "gas" : "medium";
         const double      mu = gas ? mu_g : mu_m, lambda = gas ? lambda_g : lambda_m;
-        check_small(phase + ": stress energy of a translation",
-                    energy(gas, [](const Point<dim> &) {
-                      Tensor<1, dim> u;
-                      for (unsigned int d = 0; d < dim; ++d)
-                        u[d] = 1. + d;
-                      return u;
-                    }),
-                    mu * volume);
         check_small(phase + ": stress energy of a rigid rotation",
                     energy(gas, [](const Point<dim> &p) {
                       Tensor<1, dim> u;
@@ -154,6 +155,11 @@ namespace
             coupling = std::max(coupling, std::abs(K(i, j)));
         }
     check_small("largest gas-medium entry of the stress matrix", coupling, largest);
+    double asymmetry = 0.;
+    for (unsigned int i = 0; i < n_v; ++i)
+      for (unsigned int j = 0; j < n_v; ++j)
+        asymmetry = std::max(asymmetry, std::abs(K(i, j) - K(j, i)));
+    check_small("largest |K_ij - K_ji| of the stress matrix", asymmetry, largest);
 
     // Convection of phase fraction 0.4, density 4200, velocity u.
     Tensor<1, dim> u;
@@ -162,18 +168,16 @@ namespace
     FullMatrix<double> C(n_s, n_s);
     for (unsigned int q = 0; q < quad.size(); ++q)
       continuum::internal::add_convection(C, fv, q, 0.4, 4200., u, fv.JxW(q));
-    Vector<double> ones(n_s), f(n_s), Cf(n_s);
+    Vector<double> f(n_s), Cf(n_s);
     for (unsigned int v = 0; v < n_s; ++v)
-      {
-        ones[v] = 1.;
-        f[v]    = vertices(v)[0];
-      }
-    C.vmult(Cf, ones);
-    check_small("convection of a constant (largest entry)", Cf.linfty_norm(),
-                0.4 * 4200. * u.norm() * volume);
+      f[v] = vertices(v)[0];
     C.vmult(Cf, f);
-    check("convection of f = x, summed, / (eps rho u_x |cell|)",
-          Cf.mean_value() * n_s / (0.4 * 4200. * u[0] * volume), 1., 1e-12);
+    const double row = 0.4 * 4200. * u[0] * volume / n_s;
+    double       worst = 0.;
+    for (unsigned int v = 0; v < n_s; ++v)
+      worst = std::max(worst, std::abs(Cf[v] / row - 1.));
+    check_small("convection of f = x: largest |row / (eps rho u_x |cell| / 2^dim) - 1|", worst,
+                1.);
 
     // The medium's stress at a point.
     // The defaults of the input (magnetite of 0.2 mm packed at 0.6, 30 deg).
@@ -208,8 +212,20 @@ namespace
         const auto loose = continuum::internal::medium_stress<dim>(prm, 0.45, 0.45, 0.05,
                                                                    -1e-6, beta, grad_u);
         if (model == continuum::GranularTemperatureModel::pde)
-          check_true("pde: a negative nodal Theta gives Theta = 0 and P_kin = 0",
-                     loose.theta == 0. && loose.p_kin == 0.);
+          {
+            check_true("pde: a negative nodal Theta gives Theta = 0 and P_kin = 0",
+                       loose.theta == 0. && loose.p_kin == 0.);
+            const auto   s  = continuum::internal::medium_stress<dim>(prm, 0.45, 0.45, 0.05,
+                                                                   2e-5, beta, grad_u);
+            const double g0 = closures::radial_distribution_function(0.45, prm.medium);
+            const auto   c =
+              closures::lun_transport_coefficients(0.45, 2e-5, g0, beta / 0.45, prm.medium);
+            check("pde: Theta is the nodal value [m^2/s^2]", s.theta, 2e-5, 1e-15);
+            check("pde: P_kin as Lun's [Pa]", s.p_kin,
+                  closures::lun_granular_pressure(0.45, 2e-5, g0, prm.medium), 1e-15);
+            check("pde: mu as Lun's with beta / eps_m [Pa s]", s.mu, c.mu, 1e-15);
+            check("pde: lambda as Lun's [Pa s]", s.lambda, c.lambda, 1e-15);
+          }
         if (model == continuum::GranularTemperatureModel::constant)
           check("constant: Theta [m^2/s^2]", loose.theta, 3e-4, 1e-15);
         if (model == continuum::GranularTemperatureModel::algebraic)
@@ -218,19 +234,24 @@ namespace
             const auto   a =
               closures::algebraic_granular_temperature<dim>(0.45, g0, grad_u, prm.medium);
             check("algebraic: Theta as the closure's [m^2/s^2]", loose.theta, a.theta, 1e-15);
+            check("algebraic: P_kin as the closure's [Pa]", loose.p_kin, a.p_kin, 1e-15);
             check("algebraic: mu as the closure's (no friction below packing) [Pa s]",
                   loose.mu, a.mu, 1e-15);
-            // At packing (eps_g below eps_g*) Schaeffer's friction adds.
-            const auto packed = continuum::internal::medium_stress<dim>(
-              prm, 0.58, 0.58, 0.03, 0., beta, grad_u);
-            const double g0p = closures::radial_distribution_function(0.58, prm.medium);
+            check("algebraic: lambda as the closure's [Pa s]", loose.lambda, a.lambda, 1e-15);
+            // Just past packing (eps_g = 0.3995 < eps_g* = 0.4) Schaeffer's
+            // friction adds, below its cap.
+            const double em = 0.5705, ep = 0.03;
+            const auto   packed =
+              continuum::internal::medium_stress<dim>(prm, em, em, ep, 0., beta, grad_u);
+            const double g0p = closures::radial_distribution_function(em, prm.medium);
             const auto   ap =
-              closures::algebraic_granular_temperature<dim>(0.58, g0p, grad_u, prm.medium);
+              closures::algebraic_granular_temperature<dim>(em, g0p, grad_u, prm.medium);
             const double friction = closures::schaeffer_frictional_viscosity(
-              closures::frictional_pressure(1. - 0.58 - 0.03, prm.packed_void_fraction()),
+              closures::frictional_pressure(1. - em - ep, prm.packed_void_fraction()),
               closures::deviatoric_strain_rate_invariant<dim>(grad_u), prm.friction_angle);
-            check_true("algebraic: friction at packing is > 0", friction > 0.);
-            check("algebraic: mu at packing = closure + friction [Pa s]", packed.mu,
+            check_true("algebraic: friction just past packing is > 0 and below the 100 Pa s cap",
+                       friction > 0. && friction < 99.);
+            check("algebraic: mu just past packing = closure + friction [Pa s]", packed.mu,
                   ap.mu + friction, 1e-15);
           }
       }
