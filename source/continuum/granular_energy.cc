@@ -101,7 +101,7 @@ namespace flotsam::continuum
             {
               const double em    = std::clamp(e_q[q], 0., 1.);
               const double e_eff = std::max(em, prm.dilute_limit);
-              const double th    = std::max(th_q[q], prm.granular_temperature_floor);
+              const double th    = std::max(th_q[q], granular_energy->theta_floor);
               const double JxW   = fv_s.JxW(q);
               const Tensor<1, dim> u_q    = internal::value_at(fv_s, u_node, q);
               const Tensor<2, dim> grad_u = internal::gradient_at(fv_s, u_node, q);
@@ -162,7 +162,7 @@ namespace flotsam::continuum
                       const Tensor<1, dim>  slip = u_q - (u_q * n) * n;
                       const double em = std::clamp(e_face[q], 0., 1.);
                       const double th =
-                        std::max(th_face[q], prm.granular_temperature_floor);
+                        std::max(th_face[q], granular_energy->theta_floor);
                       const auto flux = closures::johnson_jackson_energy_flux(
                         em, th, closures::radial_distribution_function(em, m),
                         slip.norm(), prm.specularity, prm.wall_restitution, m);
@@ -206,7 +206,7 @@ namespace flotsam::continuum
     const unsigned int its =
       internal::solve_gmres(matrix_t, solution, rhs, ilu, prm.linear_tolerance);
     for (const auto i : owned_s)
-      solution(i) = std::max(double(solution(i)), prm.granular_temperature_floor);
+      solution(i) = std::max(double(solution(i)), granular_energy->theta_floor);
     solution.compress(VectorOperation::insert);
     constraints_s.distribute(solution);
     assign(theta, solution);

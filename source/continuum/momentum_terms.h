@@ -87,10 +87,10 @@ namespace flotsam::continuum::internal
     std::vector<dealii::Tensor<2, dim>>            grad_u_g, grad_u_m;
   };
 
-  // The medium's stress at a point: Theta and the kinetic pressure P_kin
-  // by the granular temperature model, and the viscosities mu (kinetic
-  // plus Schaeffer's frictional) and lambda (bulk, -2/3 mu_kinetic plus
-  // the kinetic bulk viscosity). Below the dilute limit no kinetic stress.
+  // The medium's stress at a point: Theta, the kinetic pressure P_kin and
+  // the viscosities mu (kinetic plus Schaeffer's frictional) and lambda of
+  // the granular temperature model. Below the dilute limit no kinetic
+  // stress.
   struct MediumStress
   {
     double theta = 0., p_kin = 0., mu = 0., lambda = 0.;
@@ -98,36 +98,25 @@ namespace flotsam::continuum::internal
 
   // em: eps_m clamped to [0, 1]; e_eff: em, at least the dilute limit;
   // eps_p: the particles' fraction; theta_node: Theta interpolated from the
-  // nodes (the pde model's state); beta: the gas-medium drag coefficient.
+  // nodes (the granular energy equation's state); beta: the gas-medium drag
+  // coefficient.
   template <int dim>
   inline MediumStress
   medium_stress(const TwoFluidParameters &prm, const double em, const double e_eff,
                 const double eps_p, const double theta_node, const double beta,
                 const dealii::Tensor<2, dim> &grad_u_m)
   {
-    const auto  &m  = prm.medium;
-    const double g0 = closures::radial_distribution_function(em, m);
+    const auto  &m = prm.medium;
     MediumStress s;
-    if (em < kinetic_theory_dilute_limit)
-      ; // no kinetic stress below the dilute limit
-    else if (prm.granular_temperature_model == GranularTemperatureModel::algebraic)
+    if (em >= kinetic_theory_dilute_limit)
       {
-        const auto a = closures::algebraic_granular_temperature<dim>(em, g0, grad_u_m, m);
-        s.theta  = a.theta;
-        s.p_kin  = a.p_kin;
-        s.mu     = a.mu;
-        s.lambda = a.lambda;
-      }
-    else
-      {
-        s.theta = prm.granular_temperature_model == GranularTemperatureModel::pde ?
-                    std::max(theta_node, 0.) :
-                    prm.constant_granular_temperature;
-        s.p_kin = closures::lun_granular_pressure(em, s.theta, g0, m);
-        // Lun's mu* and kappa* take beta_gm / eps_m.
-        const auto c = closures::lun_transport_coefficients(em, s.theta, g0, beta / e_eff, m);
-        s.mu     = c.mu;
-        s.lambda = c.lambda;
+        const auto D = closures::strain_rate_invariants<dim>(grad_u_m);
+        // Lun's mu* takes beta_gm / eps_m.
+        const KineticStress k = prm.granular_temperature->kinetic_stress(
+          {em, closures::radial_distribution_function(em, m), theta_node, beta / e_eff,
+           D.trace, D.D_colon_D},
+          m);
+        s = {k.theta, k.p_kin, k.mu, k.lambda};
       }
     const double mu_friction = closures::schaeffer_frictional_viscosity(
       closures::frictional_pressure(1. - em - eps_p, prm.packed_void_fraction()),

@@ -166,7 +166,7 @@ namespace flotsam::continuum
         e *= mass_before_transfer / mass_after;
         assign(eps_m, e);
       }
-    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+    if (granular_energy)
       update_kinetic_pressure();
     accept_new_state();
     return defect;

@@ -53,26 +53,7 @@ namespace flotsam::continuum
                       "theory [-].");
     prm.declare_entry("angle of internal friction", "30", Patterns::Double(0., 90.),
                       "Angle phi of the Schaeffer frictional viscosity [deg].");
-    prm.declare_entry("granular temperature model", "algebraic",
-                      Patterns::Selection("algebraic|constant|pde"),
-                      "pde: the granular energy equation (M7) with Lun et "
-                      "al.'s stresses (the reference model); algebraic: "
-                      "MFIX's local-equilibrium Theta "
-                      "(doc/theory/model.md 3.1); "
-                      "constant: Theta = 'constant granular temperature' "
-                      "everywhere, with Lun et al.'s stresses [-].");
-    prm.declare_entry("initial granular temperature", "1e-6",
-                      Patterns::Double(0.),
-                      "Theta everywhere at the start, for the pde model "
-                      "[m^2/s^2].");
-    prm.declare_entry("granular temperature floor", "1e-10",
-                      Patterns::Double(0.),
-                      "The pde model keeps Theta at or above this value; "
-                      "the discrete equation is already positive, the floor "
-                      "only bounds round-off and empty regions [m^2/s^2].");
-    prm.declare_entry("constant granular temperature", "1e-4",
-                      Patterns::Double(0.),
-                      "Theta of the 'constant' model [m^2/s^2].");
+    GranularTemperatureModel::declare_parameters(prm);
     prm.declare_entry("drag model", "gidaspow",
                       Patterns::Selection("gidaspow|gidaspow blended"),
                       "Gas-medium drag (M8): gidaspow switches sharply from "
@@ -169,14 +150,7 @@ namespace flotsam::continuum
     initial_perturbation    = prm.get_double("initial perturbation");
     static_bed_height       = prm.get_double("initial bed height");
     friction_angle = prm.get_double("angle of internal friction") * M_PI / 180.;
-    const std::string theta_model = prm.get("granular temperature model");
-    granular_temperature_model =
-      theta_model == "algebraic" ? GranularTemperatureModel::algebraic :
-      theta_model == "pde"       ? GranularTemperatureModel::pde :
-                                   GranularTemperatureModel::constant;
-    constant_granular_temperature = prm.get_double("constant granular temperature");
-    initial_granular_temperature  = prm.get_double("initial granular temperature");
-    granular_temperature_floor    = prm.get_double("granular temperature floor");
+    granular_temperature = GranularTemperatureModel::create(prm);
     drag_switch = prm.get("drag model") == "gidaspow" ?
                     closures::DragSwitch::sharp :
                     closures::DragSwitch::arctan_blend;

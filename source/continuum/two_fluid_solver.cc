@@ -41,6 +41,8 @@ namespace flotsam::continuum
     : tria(tria)
     , mapping(mapping)
     , prm(parameters)
+    , granular_energy(
+        dynamic_cast<const GranularEnergyEquation *>(prm.granular_temperature.get()))
     , geometry(geometry)
     , gravity(gravity)
     , timer(timer)
@@ -207,7 +209,7 @@ namespace flotsam::continuum
                            relevant_v, comm);
     reinit_matrix(matrix_p, dof_scalar, constraints_p, owned_s, relevant_s, comm);
     reinit_matrix(matrix_e, dof_scalar, constraints_s, owned_s, relevant_s, comm);
-    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+    if (granular_energy)
       reinit_matrix(matrix_t, dof_scalar, constraints_s, owned_s, relevant_s, comm);
     scatter_v.initialize(matrix_v, dof_velocity, constraints_v);
     scatter_p.initialize(matrix_p, dof_scalar, constraints_p);
@@ -218,7 +220,7 @@ namespace flotsam::continuum
     for (auto &g : scalar_gradient)
       reinit_matrix(g, dof_scalar, constraints_s, owned_s, relevant_s, comm);
     assemble_scalar_gradient();
-    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+    if (granular_energy)
       scatter_t.initialize(matrix_t, dof_scalar, constraints_s);
 
     // The lumped volumes int phi_i dx of the new mesh, so that the integrals
@@ -421,9 +423,9 @@ namespace flotsam::continuum
     constraints_s.distribute(owned_p);
     assign(u, owned_u);
     assign(p, owned_p);
-    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+    if (granular_energy)
       {
-        theta = prm.initial_granular_temperature;
+        theta = granular_energy->initial_theta;
         update_kinetic_pressure();
       }
     accept_new_state();
@@ -548,7 +550,7 @@ namespace flotsam::continuum
     assign(eps_m, eps_m_old);
     assign(p, p_old);
     assign(u, u_old);
-    if (prm.granular_temperature_model == GranularTemperatureModel::pde)
+    if (granular_energy)
       {
         assign(theta, theta_old);
         update_kinetic_pressure();
@@ -605,9 +607,7 @@ namespace flotsam::continuum
     }
     Vector     previous_eps(eps_m), previous_u(u), previous_theta(theta);
     clipped_mass_fraction = 0.;
-    const bool granular_temperature_pde =
-      prm.granular_temperature_model == GranularTemperatureModel::pde;
-    const bool theta_in_iterations = granular_temperature_pde && !prm.theta_once_per_step;
+    const bool theta_in_iterations = granular_energy && !prm.theta_once_per_step;
     for (unsigned int k = 1; k <= prm.max_nonlinear_iterations; ++k)
       {
         report.nonlinear_iterations = k;
@@ -619,7 +619,9 @@ namespace flotsam::continuum
             if (k == 1)
               {
                 update_nodal_closures();
-                assemble_momentum_matrix(dt);
+                const NodalKineticState kinetic = assemble_momentum_matrix(dt);
+                if (!granular_energy)
+                  take_closure_granular_temperature(kinetic);
                 assemble_pressure_matrix();
               }
             update_nodal_closures();
@@ -629,7 +631,7 @@ namespace flotsam::continuum
             report.linear_iterations += transport_medium_fraction(dt);
             if (theta_in_iterations)
               report.linear_iterations += solve_granular_temperature(dt);
-            else if (granular_temperature_pde)
+            else if (granular_energy)
               update_kinetic_pressure();
           }
         catch (const SolverControl::NoConvergence &e)
@@ -646,106 +648,34 @@ namespace flotsam::continuum
             break;
           }
 
-        // Bounds and change over the iteration, all ranks: the largest
-        // changes, and for the rms norm the volume-weighted sums of the
-        // squared changes of eps_m (over the nodes holding medium before
-        // or after), of the velocities (the medium's where it is present
-        // after) and of Theta, each with its sum of volumes.
-        double eps_min = 1., eps_max = 0., d_eps = 0., d_u = 0., u_max = 0.;
-        double d_theta = 0., theta_max = 0.;
-        std::array<double, 6> squares{};
-        bool   finite  = true;
-        const double *e_l = local_values(eps_m), *e_prev_l = local_values(previous_eps),
-                     *u_l = local_values(u), *u_prev_l = local_values(previous_u);
-        for (const auto i : owned_s)
-          {
-            const double e = eps_m(i);
-            finite  = finite && std::isfinite(e) && std::isfinite(theta(i));
-            eps_min = std::min(eps_min, e);
-            eps_max = std::max(eps_max, e);
-            d_eps   = std::max(d_eps, std::abs(e - previous_eps(i)));
-            d_theta   = std::max(d_theta, std::abs(theta(i) - previous_theta(i)));
-            theta_max = std::max(theta_max, double(theta(i)));
-            if (prm.convergence_norm != ConvergenceNorm::rms)
-              continue;
-            const double       volume = lumped_volume(i);
-            const unsigned int node   = relevant_s.index_within_set(i);
-            if (std::max(e_l[node], e_prev_l[node]) >= internal::medium_presence_limit)
-              {
-                squares[0] += volume * (e - previous_eps(i)) * (e - previous_eps(i));
-                squares[1] += volume;
-              }
-            for (unsigned int c = 0; c < 2 * dim; ++c)
-              if (c < dim || e_l[node] >= internal::medium_presence_limit)
-                {
-                  const unsigned int lid    = node_velocity_lids[node][c];
-                  const double       change = u_l[lid] - u_prev_l[lid];
-                  squares[2] += volume * change * change;
-                  squares[3] += volume;
-                }
-            const double theta_change = theta(i) - previous_theta(i);
-            squares[4] += volume * theta_change * theta_change;
-            squares[5] += volume;
-          }
-        // Per node, over the ghosts too (each is another rank's owned
-        // value, so the maxima over all ranks are those of the owned
-        // nodes): the medium velocity counts only where there is medium
-        // after this iteration, the fraction the next one transports; where
-        // the medium has just left, its change is bounded by the eps_m test.
-        for (unsigned int node = 0; node < node_velocity_lids.size(); ++node)
-          for (unsigned int c = 0; c < 2 * dim; ++c)
-            {
-              const double value = u_l[node_velocity_lids[node][c]];
-              finite = finite && std::isfinite(value);
-              if (c >= dim && e_l[node] < internal::medium_presence_limit)
-                continue;
-              d_u   = std::max(d_u, std::abs(value - u_prev_l[node_velocity_lids[node][c]]));
-              u_max = std::max(u_max, std::abs(value));
-            }
-        finite  = Utilities::MPI::min(finite ? 1 : 0, comm) == 1;
-        eps_min = Utilities::MPI::min(eps_min, comm);
-        eps_max = Utilities::MPI::max(eps_max, comm);
-        d_eps   = Utilities::MPI::max(d_eps, comm);
-        d_u     = Utilities::MPI::max(d_u, comm);
-        u_max   = Utilities::MPI::max(u_max, comm);
-        d_theta   = Utilities::MPI::max(d_theta, comm);
-        theta_max = Utilities::MPI::max(theta_max, comm);
-        if (prm.convergence_norm == ConvergenceNorm::rms)
-          {
-            Utilities::MPI::sum(ArrayView<const double>(squares.data(), squares.size()), comm,
-                                ArrayView<double>(squares.data(), squares.size()));
-            const auto rms = [](const double sum_squares, const double sum_volumes) {
-              return sum_volumes > 0. ? std::sqrt(sum_squares / sum_volumes) : 0.;
-            };
-            d_eps   = rms(squares[0], squares[1]);
-            d_u     = rms(squares[2], squares[3]);
-            d_theta = rms(squares[4], squares[5]);
-          }
-        if (!finite)
+        const IterationChange change =
+          measure_iteration_change(previous_eps, previous_u, previous_theta);
+        if (!change.finite)
           {
             report.failure_kind = report.failure = "the solution is not finite";
             break;
           }
-        if (eps_min < -1e3 * prm.linear_tolerance ||
-            eps_max > prm.medium.packing_fraction + prm.packing_tolerance)
+        if (change.eps_min < -1e3 * prm.linear_tolerance ||
+            change.eps_max > prm.medium.packing_fraction + prm.packing_tolerance)
           {
             report.failure_kind = "eps_m left [0, packed + tolerance]";
             report.failure = "eps_m left [0, packed + tolerance]: " +
-                             std::to_string(eps_min) + " .. " +
-                             std::to_string(eps_max);
+                             std::to_string(change.eps_min) + " .. " +
+                             std::to_string(change.eps_max);
             break;
           }
         // The algebraic and constant Theta are closures: they do not move
         // between iterations, and this test passes for them.
-        if (d_eps < prm.volume_fraction_tolerance &&
-            d_u < prm.velocity_tolerance *
-                    std::max(u_max, prm.inlet_superficial_velocity) &&
-            (!theta_in_iterations || d_theta <= prm.velocity_tolerance * theta_max))
+        if (change.d_eps < prm.volume_fraction_tolerance &&
+            change.d_u < prm.velocity_tolerance *
+                           std::max(change.u_max, prm.inlet_superficial_velocity) &&
+            (!theta_in_iterations ||
+             change.d_theta <= prm.velocity_tolerance * change.theta_max))
           {
             // Theta once per step: after the budget, which sees the solid
             // pressure the momentum equations used.
             const MomentumBudget budget = evaluate_momentum_budget(dt);
-            if (granular_temperature_pde && !theta_in_iterations)
+            if (granular_energy && !theta_in_iterations)
               {
                 try
                   {
@@ -779,10 +709,10 @@ namespace flotsam::continuum
             report.failure_kind = "the outer iterations did not converge";
             report.failure = "no convergence in " + std::to_string(k) +
                              " outer iterations (max change of eps_m " +
-                             std::to_string(d_eps) + ", of velocity " +
-                             std::to_string(d_u) + " m/s" +
+                             std::to_string(change.d_eps) + ", of velocity " +
+                             std::to_string(change.d_u) + " m/s" +
                              (theta_in_iterations ?
-                                ", of Theta " + std::to_string(d_theta) + " m^2/s^2" :
+                                ", of Theta " + std::to_string(change.d_theta) + " m^2/s^2" :
                                 std::string()) +
                              ")";
           }

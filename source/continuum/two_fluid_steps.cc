@@ -83,7 +83,7 @@ namespace flotsam::continuum
   }
 
   template <int dim>
-  void
+  typename TwoFluidSolver<dim>::NodalKineticState
   TwoFluidSolver<dim>::assemble_momentum_matrix(const double dt)
   {
     TimerOutput::Scope t(timer, "continuum: momentum matrix");
@@ -128,8 +128,6 @@ namespace flotsam::continuum
 
     const auto  &m         = prm.medium;
     const double eps_g_min = prm.packed_void_fraction() - prm.packing_tolerance;
-    const bool   granular_temperature_pde =
-      prm.granular_temperature_model == GranularTemperatureModel::pde;
     const bool johnson_jackson = prm.wall_model == MediumWallModel::johnson_jackson;
     const QGauss<dim - 1> face_quad(2);
     FEFaceValues<dim>     wall_face_values(mapping, fe_scalar, face_quad,
@@ -259,18 +257,22 @@ namespace flotsam::continuum
     assign(inertia_gas, n_ag);
     assign(inertia_medium, n_am);
     assign(beta_gm, n_beta);
-    // With the PDE, Theta is a state and P_kin follows it node by node
-    // (update_kinetic_pressure); otherwise both are closures of t^n.
-    if (!granular_temperature_pde)
-      {
-        assign(theta, n_th);
-        assign(p_kinetic, n_pk);
-      }
 
     assign(momentum_rhs_fixed, rhs);
     momentum_preconditioner.initialize(matrix_v);
     momentum_diagonal = std::make_unique<Epetra_Vector>(matrix_v.trilinos_matrix().RowMap());
     matrix_v.trilinos_matrix().ExtractDiagonalCopy(*momentum_diagonal);
+    return {std::move(n_th), std::move(n_pk)};
+  }
+
+  template <int dim>
+  void
+  TwoFluidSolver<dim>::take_closure_granular_temperature(const NodalKineticState &kinetic)
+  {
+    Assert(granular_energy == nullptr,
+           ExcMessage("with the granular energy equation Theta is a state, not a closure"));
+    assign(theta, kinetic.theta);
+    assign(p_kinetic, kinetic.p_kinetic);
   }
 
   // Johnson & Jackson (1987) wall shear: the traction -c_w u_slip on the

@@ -204,16 +204,10 @@ namespace flotsam
             << prm.fluid.inlet_superficial_velocity << " m/s" << std::endl;
     if (continuum)
       {
-        using continuum::GranularTemperatureModel;
         using continuum::MediumWallModel;
-        const auto &f = prm.fluid;
-        const bool  pde = f.granular_temperature_model == GranularTemperatureModel::pde;
-        const bool  jj  = f.wall_model == MediumWallModel::johnson_jackson;
-        pcout << "flotsam: closures: Theta "
-              << (pde ? "from the granular energy PDE" :
-                  f.granular_temperature_model == GranularTemperatureModel::algebraic ?
-                        "algebraic (local equilibrium)" :
-                        "constant")
+        const auto &f  = prm.fluid;
+        const bool  jj = f.wall_model == MediumWallModel::johnson_jackson;
+        pcout << "flotsam: closures: Theta " << f.granular_temperature->description()
               << ", medium walls "
               << (jj ? "Johnson-Jackson" :
                   f.wall_model == MediumWallModel::free_slip ? "free slip" : "no slip")
@@ -223,7 +217,7 @@ namespace flotsam
               << (coupling ? "; particles coupled (gas drag Gidaspow, medium drag Syamlal)" :
                              "")
               << std::endl;
-        if (!pde || !jj)
+        if (!f.granular_temperature->transported() || !jj)
           pcout << "flotsam: note: the reference cases use the granular energy PDE and "
                    "Johnson-Jackson medium walls (medium/granular temperature model = pde, "
                    "medium/wall model = johnson jackson; doc/cases.md), this run does not"

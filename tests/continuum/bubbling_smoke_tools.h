@@ -92,7 +92,11 @@ namespace test
     // its floor everywhere.
     const bool pde = granular_temperature_model == "pde";
     test::check_above("smallest nodal Theta over all steps [m^2/s^2]", theta_min,
-                      pde ? bed.prm.fluid.granular_temperature_floor : 0., 1);
+                      pde ? dynamic_cast<const flotsam::continuum::GranularEnergyEquation &>(
+                              *bed.prm.fluid.granular_temperature)
+                              .theta_floor :
+                            0.,
+                      1);
     test::out() << "mean Theta where eps_m > 0.3 over all steps: "
                 << std::setprecision(1)
                 << theta_bed_sum / std::max(theta_samples, 1u) << " m^2/s^2"

@@ -55,11 +55,19 @@ namespace test
       : exact(exact)
       , f(f)
       , gravity(gravity)
+      , theta(constant_theta(f))
+    {}
+
+    // The manufactured sources need Theta known everywhere.
+    static double
+    constant_theta(const flotsam::continuum::TwoFluidParameters &f)
     {
-      AssertThrow(f.granular_temperature_model ==
-                    flotsam::continuum::GranularTemperatureModel::constant,
+      const auto *model = dynamic_cast<const flotsam::continuum::ConstantGranularTemperature *>(
+        f.granular_temperature.get());
+      AssertThrow(model != nullptr,
                   dealii::ExcMessage("the manufactured sources use the constant "
                                      "granular temperature"));
+      return model->theta;
     }
 
     Tensor<1, dim>
@@ -113,7 +121,7 @@ namespace test
         return p_star;
       const double g0 = flotsam::closures::radial_distribution_function(em, f.medium);
       return p_star + flotsam::closures::lun_granular_pressure(
-                        em, f.constant_granular_temperature, g0, f.medium);
+                        em, theta, g0, f.medium);
     }
 
     Tensor<2, dim>
@@ -131,7 +139,7 @@ namespace test
         {
           const double g0 = flotsam::closures::radial_distribution_function(em, f.medium);
           const auto   c  = flotsam::closures::lun_transport_coefficients(
-            em, f.constant_granular_temperature, g0, beta(x) / std::max(em, f.dilute_limit),
+            em, theta, g0, beta(x) / std::max(em, f.dilute_limit),
             f.medium);
           mu = c.mu + flotsam::closures::schaeffer_frictional_viscosity(
                         flotsam::closures::frictional_pressure(1. - em,
@@ -215,6 +223,7 @@ namespace test
     const ExactFields<dim>                        &exact;
     const flotsam::continuum::TwoFluidParameters  f;
     const Tensor<1, dim>                           gravity;
+    const double                                   theta; // [m^2/s^2]
   };
 
   // One outer iteration per step: a fixed point of the time stepping is the

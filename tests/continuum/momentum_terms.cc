@@ -179,30 +179,31 @@ namespace
     check_small("convection of f = x: largest |row / (eps rho u_x |cell| / 2^dim) - 1|", worst,
                 1.);
 
-    // The medium's stress at a point.
-    // The defaults of the input (magnetite of 0.2 mm packed at 0.6, 30 deg).
-    continuum::TwoFluidParameters prm;
-    {
-      ParameterHandler handler;
-      flotsam::Parameters::declare_parameters(handler);
-      flotsam::Parameters all;
-      all.parse_parameters(handler);
-      prm = all.fluid;
-    }
+    // The medium's stress at a point, for each granular temperature model
+    // as the input selects it; otherwise the defaults of the input
+    // (magnetite of 0.2 mm packed at 0.6, 30 deg).
     Tensor<2, dim> grad_u;
     grad_u[0][1] = 2.;
     grad_u[1][0] = 0.5;
     const double beta = 1e4;
-    for (const auto model : {continuum::GranularTemperatureModel::algebraic,
-                             continuum::GranularTemperatureModel::pde,
-                             continuum::GranularTemperatureModel::constant})
+    for (const std::string name : {"algebraic", "pde", "constant"})
       {
-        prm.granular_temperature_model    = model;
-        prm.constant_granular_temperature = 3e-4;
-        const std::string name =
-          model == continuum::GranularTemperatureModel::algebraic ? "algebraic" :
-          model == continuum::GranularTemperatureModel::pde       ? "pde" :
-                                                                    "constant";
+        continuum::TwoFluidParameters prm;
+        {
+          ParameterHandler handler;
+          flotsam::Parameters::declare_parameters(handler);
+          handler.enter_subsection("medium");
+          handler.set("granular temperature model", name);
+          handler.set("constant granular temperature", "3e-4");
+          handler.leave_subsection();
+          flotsam::Parameters all;
+          all.parse_parameters(handler);
+          prm = all.fluid;
+        }
+        check_true(name + ": the input selects the model of that name",
+                   prm.granular_temperature->name() == name);
+        check_true(name + ": Theta is a state of its own equation only for pde",
+                   prm.granular_temperature->transported() == (name == "pde"));
         const auto freeboard = continuum::internal::medium_stress<dim>(
           prm, 5e-5, prm.dilute_limit, 0., 1e-3, beta, grad_u);
         check_true(name + ": no medium stress in the freeboard (eps_m = 5e-5)",
@@ -211,7 +212,7 @@ namespace
         // Looser than packed: kinetic stress, no friction.
         const auto loose = continuum::internal::medium_stress<dim>(prm, 0.45, 0.45, 0.05,
                                                                    -1e-6, beta, grad_u);
-        if (model == continuum::GranularTemperatureModel::pde)
+        if (name == "pde")
           {
             check_true("pde: a negative nodal Theta gives Theta = 0 and P_kin = 0",
                        loose.theta == 0. && loose.p_kin == 0.);
@@ -226,9 +227,9 @@ namespace
             check("pde: mu as Lun's with beta / eps_m [Pa s]", s.mu, c.mu, 1e-15);
             check("pde: lambda as Lun's [Pa s]", s.lambda, c.lambda, 1e-15);
           }
-        if (model == continuum::GranularTemperatureModel::constant)
+        if (name == "constant")
           check("constant: Theta [m^2/s^2]", loose.theta, 3e-4, 1e-15);
-        if (model == continuum::GranularTemperatureModel::algebraic)
+        if (name == "algebraic")
           {
             const double g0 = closures::radial_distribution_function(0.45, prm.medium);
             const auto   a =

@@ -289,14 +289,15 @@ namespace flotsam::closures
     return {theta, K1 * eps_m * eps_m * theta, K3 * eps_m * x, K2 * eps_m * x};
   }
 
-  // Same, from the strain rate D = sym(grad u) (only the symmetric part of
-  // the argument is used).
+  // tr D and D : D of the strain rate D = sym(grad u).
+  struct StrainRateInvariants
+  {
+    double trace, D_colon_D;
+  };
+
   template <int dim>
-  inline AlgebraicGranularState
-  algebraic_granular_temperature(const double                  eps_m,
-                                 const double                  g0,
-                                 const dealii::Tensor<2, dim> &grad_u,
-                                 const MediumProperties       &m)
+  inline StrainRateInvariants
+  strain_rate_invariants(const dealii::Tensor<2, dim> &grad_u)
   {
     double tr = 0., dd = 0.;
     for (unsigned int i = 0; i < dim; ++i)
@@ -308,7 +309,20 @@ namespace flotsam::closures
             dd += dij * dij;
           }
       }
-    return algebraic_granular_temperature(eps_m, g0, tr, dd, m);
+    return {tr, dd};
+  }
+
+  // Same, from the strain rate D = sym(grad u) (only the symmetric part of
+  // the argument is used).
+  template <int dim>
+  inline AlgebraicGranularState
+  algebraic_granular_temperature(const double                  eps_m,
+                                 const double                  g0,
+                                 const dealii::Tensor<2, dim> &grad_u,
+                                 const MediumProperties       &m)
+  {
+    const StrainRateInvariants d = strain_rate_invariants<dim>(grad_u);
+    return algebraic_granular_temperature(eps_m, g0, d.trace, d.D_colon_D, m);
   }
 
   // --------------------------------------------- Johnson & Jackson walls

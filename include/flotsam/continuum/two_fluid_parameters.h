@@ -5,18 +5,14 @@
 
 #include <flotsam/closures/drag.h>
 #include <flotsam/closures/kinetic_theory.h>
+#include <flotsam/continuum/granular_temperature.h>
+
+#include <memory>
 
 #include <string>
 
 namespace flotsam::continuum
 {
-  enum class GranularTemperatureModel
-  {
-    algebraic,
-    constant,
-    pde
-  };
-
   // How the outer iterations' changes are measured against their
   // tolerances: the largest change at any node, or the volume-weighted root
   // mean square over the nodes (doc/theory/two_fluid.md, "One time step").
@@ -51,10 +47,7 @@ namespace flotsam::continuum
     double                     static_bed_height;
     double                     friction_angle; // [rad]
     closures::DragSwitch       drag_switch;
-    GranularTemperatureModel   granular_temperature_model;
-    double                     constant_granular_temperature;
-    double                     initial_granular_temperature;
-    double                     granular_temperature_floor;
+    std::shared_ptr<const GranularTemperatureModel> granular_temperature;
     MediumWallModel            wall_model;
     double                     specularity;      // phi' of Johnson-Jackson [-]
     double                     wall_restitution; // e_w of Johnson-Jackson [-]

@@ -342,11 +342,21 @@ namespace flotsam::continuum
     build_velocity_constraints();
     void
     update_nodal_closures();
+    struct NodalKineticState
+    {
+      Vector theta, p_kinetic;
+    };
     // Matrices and preconditioners are built once per step, with the
     // coefficients (drag, viscosity, inertia, convection) at t^n; the outer
-    // iterations only reassemble right-hand sides.
-    void
+    // iterations only reassemble right-hand sides. Returns Theta and P_kin
+    // of the granular temperature model at the state assembled, lumped
+    // onto the nodes (owned): a closure model's nodal values of t^n.
+    NodalKineticState
     assemble_momentum_matrix(double dt);
+    // Theta and P_kin of a closure model (algebraic, constant) become its
+    // nodal values of the step.
+    void
+    take_closure_granular_temperature(const NodalKineticState &kinetic);
     void
     add_johnson_jackson_friction(
       const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
@@ -401,12 +411,24 @@ namespace flotsam::continuum
     double
     clip_and_rescale(Vector &eps) const;
     // The granular energy equation (M7), positive by construction
-    // (granular_energy.cc); for the pde model only.
+    // (granular_energy.cc); with granular_energy only.
     unsigned int
     solve_granular_temperature(double dt);
-    // Nodal Lun P_kin of the current eps_m and Theta (pde model).
+    // Nodal Lun P_kin of the current eps_m and Theta (granular energy
+    // equation).
     void
     update_kinetic_pressure();
+    // The bounds of the iterate and its change over one outer iteration,
+    // over all ranks (collective; iteration_change.cc): the largest
+    // changes, or their volume-weighted rms (convergence norm).
+    struct IterationChange
+    {
+      bool   finite;
+      double eps_min, eps_max, d_eps, d_u, u_max, d_theta, theta_max;
+    };
+    IterationChange
+    measure_iteration_change(const Vector &previous_eps, const Vector &previous_u,
+                             const Vector &previous_theta) const;
     void
     restore_old_state();
     // displaced_share: of the particle volume not yet made room for, the
@@ -427,6 +449,9 @@ namespace flotsam::continuum
     const dealii::parallel::distributed::Triangulation<dim, dim> &tria;
     const dealii::Mapping<dim>                                   &mapping;
     TwoFluidParameters                                            prm;
+    // The granular energy equation when Theta is a state of its own (the
+    // pde model), nullptr when it is a closure.
+    const GranularEnergyEquation                                 *granular_energy;
     const BedGeometry                                             geometry;
     const dealii::Tensor<1, dim>                                  gravity;
     dealii::TimerOutput                                          &timer;
