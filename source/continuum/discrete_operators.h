@@ -225,6 +225,54 @@ namespace flotsam::continuum::internal
     return r;
   }
 
+  // A cell's vertices in the local (ghosted) storage: lid, the positions of
+  // its scalar dofs (cell_scalar_lids), and for each position the velocity
+  // layout's positions of its 2 dim components (node_velocity_lids, the
+  // gas components first). Every cell loop of the continuum reads its
+  // nodal values through it, once per cell, for value_at and gradient_at.
+  template <int dim>
+  class CellNodes
+  {
+  public:
+    static constexpr unsigned int n = 1u << dim;
+
+    CellNodes(const std::array<unsigned int, n>                      &lid,
+              const std::vector<std::array<unsigned int, 2 * dim>> &velocity_lids)
+      : lid(lid)
+      , velocity_lids(velocity_lids)
+    {}
+
+    // A scalar field, from its local array.
+    std::array<double, n>
+    scalar(const double *local) const
+    {
+      std::array<double, n> x;
+      for (unsigned int v = 0; v < n; ++v)
+        x[v] = local[lid[v]];
+      return x;
+    }
+
+    // The dim components from first_component on of a field in the
+    // velocity layout: 0 the gas velocity (or a nodal gradient, which is
+    // stored there), dim the medium's.
+    std::array<dealii::Tensor<1, dim>, n>
+    vector(const double *local, const unsigned int first_component) const
+    {
+      std::array<dealii::Tensor<1, dim>, n> x;
+      for (unsigned int v = 0; v < n; ++v)
+        {
+          const auto &vl = velocity_lids[lid[v]];
+          for (unsigned int a = 0; a < dim; ++a)
+            x[v][a] = local[vl[first_component + a]];
+        }
+      return x;
+    }
+
+  private:
+    const std::array<unsigned int, n>                      &lid;
+    const std::vector<std::array<unsigned int, 2 * dim>> &velocity_lids;
+  };
+
   // Below this medium fraction the kinetic-theory stress is zero: the
   // algebraic Theta grows like 1/eps_m as eps_m -> 0 while the stress it
   // gives vanishes, so the empty freeboard gets neither infinite Theta nor

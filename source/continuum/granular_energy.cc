@@ -56,8 +56,6 @@ namespace flotsam::continuum
     FullMatrix<double>     cell_matrix(n_s, n_s);
     dealii::Vector<double> l_diag(n_s), l_rhs(n_s);
     std::vector<types::global_dof_index> dofs_s(n_s);
-    std::array<Tensor<1, dim>, 1u << dim> u_node;
-    std::array<double, 1u << dim>         e_v, th_v, th_old_v, beta_v;
     std::vector<double> e_q(n_q), th_q(n_q), th_old_q(n_q), beta_q(n_q);
     const double *e_l = local_values(eps_m), *th_l = local_values(theta),
                  *th_old_l = local_values(theta_old), *beta_l = local_values(beta_gm),
@@ -76,17 +74,12 @@ namespace flotsam::continuum
           fv_s.reinit(cell);
           cell->get_dof_indices(dofs_s);
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
-          for (unsigned int j = 0; j < n_s; ++j)
-            {
-              const unsigned int k = lid[j];
-              e_v[j]      = e_l[k];
-              th_v[j]     = th_l[k];
-              th_old_v[j] = th_old_l[k];
-              beta_v[j]   = beta_l[k];
-              const auto &vl = node_velocity_lids[k];
-              for (unsigned int a = 0; a < dim; ++a)
-                u_node[j][a] = u_l[vl[dim + a]];
-            }
+          const internal::CellNodes<dim> nodes(lid, node_velocity_lids);
+          const auto e_v      = nodes.scalar(e_l);
+          const auto th_v     = nodes.scalar(th_l);
+          const auto th_old_v = nodes.scalar(th_old_l);
+          const auto beta_v   = nodes.scalar(beta_l);
+          const auto u_node   = nodes.vector(u_l, dim);
           for (unsigned int q = 0; q < n_q; ++q)
             {
               e_q[q]      = internal::value_at(fv_s, e_v, q);

@@ -73,9 +73,7 @@ namespace flotsam::continuum
     std::vector<types::global_dof_index> dofs_s(n_s);
     FullMatrix<double>     compaction(n_s, n_s);
     dealii::Vector<double> stiffness(n_s);
-    std::vector<Tensor<1, dim>> u_node(n_s);
     std::vector<double> e_q(n_q);
-    std::array<double, 1u << dim> e_v;
     const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
                  *a_mm_l = local_values(medium_diagonal), *u_l = local_values(u);
     const double eps_g_star = prm.packed_void_fraction();
@@ -101,11 +99,10 @@ namespace flotsam::continuum
                                                          eps_g_star) /
                   a_mm_l[k],
                 stiffness_cap);
-              e_v[j]       = e_l[k];
-              const auto &vl = node_velocity_lids[k];
-              for (unsigned int a = 0; a < dim; ++a)
-                u_node[j][a] = u_l[vl[dim + a]];
             }
+          const internal::CellNodes<dim> nodes(lid, node_velocity_lids);
+          const auto e_v    = nodes.scalar(e_l);
+          const auto u_node = nodes.vector(u_l, dim);
           for (unsigned int q = 0; q < n_q; ++q)
             e_q[q] = value_at(fv_s, e_v, q);
           for (unsigned int q = 0; q < n_q; ++q)

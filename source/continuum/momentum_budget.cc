@@ -41,31 +41,22 @@ namespace flotsam::continuum
                  *ep_l = local_values(sources.eps_p), *p_l = local_values(p),
                  *pm_l = local_values(solid_pressure), *u_l = local_values(u),
                  *u_old_l = local_values(u_old);
-    std::array<double, n_nodes>         e_v, e_old_v, ep_v, p_v, pm_v;
-    std::array<Tensor<1, dim>, n_nodes> ug_v, um_v, ug_old_v, um_old_v;
 
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fv_s.reinit(cell);
-          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
-          for (unsigned int v = 0; v < n_nodes; ++v)
-            {
-              const unsigned int k = lid[v];
-              e_v[v]     = e_l[k];
-              e_old_v[v] = e_old_l[k];
-              ep_v[v]    = ep_l[k];
-              p_v[v]     = p_l[k];
-              pm_v[v]    = pm_l[k];
-              const auto &vl = node_velocity_lids[k];
-              for (unsigned int a = 0; a < dim; ++a)
-                {
-                  ug_v[v][a]     = u_l[vl[a]];
-                  um_v[v][a]     = u_l[vl[dim + a]];
-                  ug_old_v[v][a] = u_old_l[vl[a]];
-                  um_old_v[v][a] = u_old_l[vl[dim + a]];
-                }
-            }
+          const internal::CellNodes<dim> nodes(cell_scalar_lids[cell->active_cell_index()],
+                                               node_velocity_lids);
+          const auto e_v      = nodes.scalar(e_l);
+          const auto e_old_v  = nodes.scalar(e_old_l);
+          const auto ep_v     = nodes.scalar(ep_l);
+          const auto p_v      = nodes.scalar(p_l);
+          const auto pm_v     = nodes.scalar(pm_l);
+          const auto ug_v     = nodes.vector(u_l, 0);
+          const auto um_v     = nodes.vector(u_l, dim);
+          const auto ug_old_v = nodes.vector(u_old_l, 0);
+          const auto um_old_v = nodes.vector(u_old_l, dim);
           for (unsigned int q = 0; q < n_q; ++q)
             {
               const double JxW = fv_s.JxW(q);

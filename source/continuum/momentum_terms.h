@@ -41,28 +41,15 @@ namespace flotsam::continuum::internal
       , grad_u_m(n_q)
     {}
 
-    // lid: the local indices of the cell's scalar dofs; velocity_lids: the
-    // local velocity indices of each local scalar dof (gas components, then
-    // medium).
     void
-    gather(const std::array<unsigned int, n_vertices>                 &lid,
-           const std::vector<std::array<unsigned int, 2 * dim>> &velocity_lids,
-           const double *eps_m_l, const double *eps_p_l, const double *theta_l,
-           const double *u_l)
+    gather(const CellNodes<dim> &nodes, const double *eps_m_l, const double *eps_p_l,
+           const double *theta_l, const double *u_l)
     {
-      for (unsigned int v = 0; v < n_vertices; ++v)
-        {
-          const unsigned int k = lid[v];
-          eps_m_v[v]           = eps_m_l[k];
-          eps_p_v[v]           = eps_p_l[k];
-          theta_v[v]           = theta_l[k];
-          const auto &vl       = velocity_lids[k];
-          for (unsigned int a = 0; a < dim; ++a)
-            {
-              u_g_v[v][a] = u_l[vl[a]];
-              u_m_v[v][a] = u_l[vl[dim + a]];
-            }
-        }
+      eps_m_v = nodes.scalar(eps_m_l);
+      eps_p_v = nodes.scalar(eps_p_l);
+      theta_v = nodes.scalar(theta_l);
+      u_g_v   = nodes.vector(u_l, 0);
+      u_m_v   = nodes.vector(u_l, dim);
     }
 
     void

@@ -79,7 +79,6 @@ namespace flotsam::continuum
     FullMatrix<double> cell_matrix(n_s, n_s);
     std::vector<types::global_dof_index> dofs_s(n_s);
     std::vector<double> e_q(n_q), ep_q(n_q), dg_q(n_q), dm_q(n_q);
-    std::array<double, 1u << dim> e_v, ep_v, dg_v, dm_v;
     const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
                  *dg_l = local_values(correction_gas),
                  *dm_l = local_values(correction_medium);
@@ -88,14 +87,12 @@ namespace flotsam::continuum
         {
           fv_s.reinit(cell);
           cell->get_dof_indices(dofs_s);
-          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
-          for (unsigned int v = 0; v < n_s; ++v)
-            {
-              e_v[v]  = e_l[lid[v]];
-              ep_v[v] = ep_l[lid[v]];
-              dg_v[v] = dg_l[lid[v]];
-              dm_v[v] = dm_l[lid[v]];
-            }
+          const internal::CellNodes<dim> nodes(cell_scalar_lids[cell->active_cell_index()],
+                                               node_velocity_lids);
+          const auto e_v  = nodes.scalar(e_l);
+          const auto ep_v = nodes.scalar(ep_l);
+          const auto dg_v = nodes.scalar(dg_l);
+          const auto dm_v = nodes.scalar(dm_l);
           for (unsigned int q = 0; q < n_q; ++q)
             {
               e_q[q]  = value_at(fv_s, e_v, q);
@@ -138,9 +135,6 @@ namespace flotsam::continuum
     dealii::Vector<double> u_exact(n_velocity_components);
     const unsigned int n_s = fe_scalar.n_dofs_per_cell(), n_q = quad.size();
     dealii::Vector<double> cell_rhs(n_s);
-    constexpr unsigned int n_nodes = 1u << dim;
-    std::array<double, n_nodes> p_v, e_v, ep_v, ep_old_v, dg_v, dm_v;
-    std::array<Tensor<1, dim>, n_nodes> ug_v, um_v, Gp_v;
     std::vector<double> e_q(n_q), ep_q(n_q), dg_q(n_q), dm_q(n_q), ep_old_q(n_q);
     std::vector<Tensor<1, dim>> ug_q(n_q), um_q(n_q), gp_q(n_q), Gp_q(n_q);
     // The flux of the constraint is eps_g u_g + eps_m u_m + K (G p - grad p)
@@ -161,24 +155,17 @@ namespace flotsam::continuum
       if (cell->is_locally_owned())
         {
           fv_s.reinit(cell);
-          const auto &lid = cell_scalar_lids[cell->active_cell_index()];
-          for (unsigned int v = 0; v < n_s; ++v)
-            {
-              const unsigned int k = lid[v];
-              p_v[v]      = p_l[k];
-              e_v[v]      = e_l[k];
-              ep_v[v]     = ep_l[k];
-              ep_old_v[v] = ep_old_l[k];
-              dg_v[v]     = dg_l[k];
-              dm_v[v]     = dm_l[k];
-              const auto &vl = node_velocity_lids[k];
-              for (unsigned int a = 0; a < dim; ++a)
-                {
-                  ug_v[v][a] = u_l[vl[a]];
-                  um_v[v][a] = u_l[vl[dim + a]];
-                  Gp_v[v][a] = Gp_l[vl[a]];
-                }
-            }
+          const auto                    &lid = cell_scalar_lids[cell->active_cell_index()];
+          const internal::CellNodes<dim> nodes(lid, node_velocity_lids);
+          const auto p_v      = nodes.scalar(p_l);
+          const auto e_v      = nodes.scalar(e_l);
+          const auto ep_v     = nodes.scalar(ep_l);
+          const auto ep_old_v = nodes.scalar(ep_old_l);
+          const auto dg_v     = nodes.scalar(dg_l);
+          const auto dm_v     = nodes.scalar(dm_l);
+          const auto ug_v     = nodes.vector(u_l, 0);
+          const auto um_v     = nodes.vector(u_l, dim);
+          const auto Gp_v     = nodes.vector(Gp_l, 0);
           for (unsigned int q = 0; q < n_q; ++q)
             {
               e_q[q]      = value_at(fv_s, e_v, q);
@@ -268,15 +255,13 @@ namespace flotsam::continuum
     const unsigned int n_v = fe_velocity.n_dofs_per_cell(), n_q = quad.size();
     std::vector<Tensor<1, dim>>          gf_q(n_q);
     dealii::Vector<double>               local(n_v);
-    std::array<double, 1u << dim>        f_v;
     const double                        *f_l = local_values(f);
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fv_s.reinit(cell);
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
-          for (unsigned int v = 0; v < f_v.size(); ++v)
-            f_v[v] = f_l[lid[v]];
+          const auto  f_v = internal::CellNodes<dim>(lid, node_velocity_lids).scalar(f_l);
           for (unsigned int q = 0; q < n_q; ++q)
             gf_q[q] = gradient_at(fv_s, f_v, q);
           local = 0.;

@@ -127,7 +127,6 @@ namespace flotsam::continuum
       }
 
     const auto  &m         = prm.medium;
-    const double eps_g_min = prm.packed_void_fraction() - prm.packing_tolerance;
     const bool johnson_jackson = prm.wall_model == MediumWallModel::johnson_jackson;
     const QGauss<dim - 1> face_quad(2);
     FEFaceValues<dim>     wall_face_values(mapping, fe_scalar, face_quad,
@@ -142,7 +141,7 @@ namespace flotsam::continuum
           cell->get_dof_indices(dofs_s);
           vcell->get_dof_indices(dofs_v);
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
-          fields.gather(lid, node_velocity_lids, e_l, ep_l, th_l, u_l);
+          fields.gather(internal::CellNodes<dim>(lid, node_velocity_lids), e_l, ep_l, th_l, u_l);
           fields.evaluate(fv_s);
 
           cell_matrix = 0.;
@@ -155,14 +154,15 @@ namespace flotsam::continuum
           for (unsigned int q = 0; q < n_q; ++q)
             {
               const double JxW   = fv_s.JxW(q);
-              const double em    = std::clamp(fields.eps_m[q], 0., 1.);
-              const double e_eff = std::max(em, prm.dilute_limit);
-              const double eg    = std::max(1. - em - fields.eps_p[q], eps_g_min);
+              const PhaseFractions f     = phase_fractions(fields.eps_m[q], fields.eps_p[q]);
+              const double         em    = f.medium;
+              const double         e_eff = f.medium_momentum;
+              const double         eg    = f.gas;
               const double beta  = closures::gidaspow_beta(
                 eg, e_eff, (fields.u_g[q] - fields.u_m[q]).norm(), m.diameter, prm.gas,
                 prm.drag_switch);
               const internal::MediumStress medium = internal::medium_stress<dim>(
-                prm, em, e_eff, fields.eps_p[q], fields.theta[q], beta, fields.grad_u_m[q]);
+                prm, em, e_eff, f.particles, fields.theta[q], beta, fields.grad_u_m[q]);
               const double mu_g     = eg * prm.gas.viscosity;
               const double lambda_g = -2. / 3. * mu_g;
 
@@ -344,18 +344,12 @@ namespace flotsam::continuum
     const std::array<unsigned int, (1u << dim)> &lid,
     dealii::Vector<double>                      &cell_rhs) const
   {
-    constexpr unsigned int n_nodes = 1u << dim;
-    const unsigned int     n_q     = fv_s.n_quadrature_points;
-    std::array<double, n_nodes> e_v, ep_v, p_v, pm_v;
-    const double *e_l = local_values(eps_m), *ep_l = local_values(sources.eps_p),
-                 *p_l = local_values(p), *pm_l = local_values(solid_pressure);
-    for (unsigned int v = 0; v < n_nodes; ++v)
-      {
-        e_v[v]  = e_l[lid[v]];
-        ep_v[v] = ep_l[lid[v]];
-        p_v[v]  = p_l[lid[v]];
-        pm_v[v] = pm_l[lid[v]];
-      }
+    const unsigned int             n_q = fv_s.n_quadrature_points;
+    const internal::CellNodes<dim> nodes(lid, node_velocity_lids);
+    const auto e_v  = nodes.scalar(local_values(eps_m));
+    const auto ep_v = nodes.scalar(local_values(sources.eps_p));
+    const auto p_v  = nodes.scalar(local_values(p));
+    const auto pm_v = nodes.scalar(local_values(solid_pressure));
     for (unsigned int q = 0; q < n_q; ++q)
       {
         const PhaseFractions f  = phase_fractions(value_at(fv_s, e_v, q),
@@ -406,8 +400,6 @@ namespace flotsam::continuum
     const QGauss<dim> quad(2);
     FEValues<dim>     fv_s(mapping, fe_scalar, quad,
                        update_values | update_gradients | update_JxW_values);
-    std::array<double, n_nodes>         e_v, e_old_v, ep_v;
-    std::array<Tensor<1, dim>, n_nodes> um_old_v;
     const double *e_l = local_values(eps_m), *e_old_l = local_values(eps_m_old),
                  *ep_l = local_values(sources.eps_p), *u_l = local_values(u),
                  *u_old_l = local_values(u_old);
@@ -417,15 +409,11 @@ namespace flotsam::continuum
         {
           fv_s.reinit(cell);
           const auto &lid = cell_scalar_lids[cell->active_cell_index()];
-          for (unsigned int v = 0; v < n_nodes; ++v)
-            {
-              e_v[v]     = e_l[lid[v]];
-              e_old_v[v] = e_old_l[lid[v]];
-              ep_v[v]    = ep_l[lid[v]];
-              const auto &vl = node_velocity_lids[lid[v]];
-              for (unsigned int a = 0; a < dim; ++a)
-                um_old_v[v][a] = u_old_l[vl[dim + a]];
-            }
+          const internal::CellNodes<dim> nodes(lid, node_velocity_lids);
+          const auto e_v      = nodes.scalar(e_l);
+          const auto e_old_v  = nodes.scalar(e_old_l);
+          const auto ep_v     = nodes.scalar(ep_l);
+          const auto um_old_v = nodes.vector(u_old_l, dim);
           for (unsigned int q = 0; q < quad.size(); ++q)
             {
               const double ep = value_at(fv_s, ep_v, q);

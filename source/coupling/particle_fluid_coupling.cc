@@ -18,6 +18,7 @@
 
 #include <flotsam/closures/drag.h>
 #include <flotsam/closures/kinetic_theory.h>
+#include <flotsam/continuum/phase_fractions.h>
 #include <flotsam/core/input_error.h>
 #include <flotsam/coupling/particle_fluid_coupling.h>
 
@@ -290,11 +291,14 @@ namespace flotsam::coupling
         f.u_g += phi * c.u_g[v];
         f.u_m += phi * c.u_m[v];
       }
-    f.eps_m = std::clamp(f.eps_m, 0., 1.);
-    f.eps_p = std::max(f.eps_p, 0.);
-    // As in the continuum: the gas fraction stays above the packed one.
-    f.eps_g = std::max(1. - f.eps_m - f.eps_p,
-                       fluid.packed_void_fraction() - fluid.packing_tolerance);
+    // The continuum's definition: the gas fraction stays above the packed
+    // one.
+    const continuum::PhaseFractions fractions = continuum::phase_fractions(
+      f.eps_m, f.eps_p, fluid.packed_void_fraction() - fluid.packing_tolerance,
+      fluid.dilute_limit);
+    f.eps_m = fractions.medium;
+    f.eps_p = fractions.particles;
+    f.eps_g = fractions.gas;
     return f;
   }
 
