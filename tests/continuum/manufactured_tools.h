@@ -58,6 +58,13 @@ namespace test
       , theta(constant_theta(f))
     {}
 
+    // Theta of the constant model [m^2/s^2].
+    double
+    granular_temperature() const
+    {
+      return theta;
+    }
+
     // The manufactured sources need Theta known everywhere.
     static double
     constant_theta(const flotsam::continuum::TwoFluidParameters &f)

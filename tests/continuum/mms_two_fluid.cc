@@ -83,7 +83,7 @@ main(int argc, char **argv)
     const double   em = field->medium_fraction(x);
     const double   g0 = flotsam::closures::radial_distribution_function(em, prm.fluid.medium);
     const auto     c  = flotsam::closures::lun_transport_coefficients(
-      em, s.theta, g0, s.beta(x) / em, prm.fluid.medium);
+      em, s.granular_temperature(), g0, s.beta(x) / em, prm.fluid.medium);
     test::out() << "at (0.3, 0.6): beta_gm " << std::setprecision(3) << s.beta(x)
                 << " kg/(m^3 s), mu_m " << c.mu << " Pa s, P_m " << s.medium_pressure(x)
                 << " Pa, |f_g| " << s.momentum(0, x).norm() << ", |f_m| "
