@@ -1,8 +1,8 @@
-// The terms of the two momentum equations integrated at the quadrature
-// points of a cell (doc/theory/two_fluid.md), apart so that each can be
-// read and tested alone (tests/continuum/momentum_terms); the lumped
-// inertia, drag and particle terms stay in the assembly, which sums them
-// per node. Private to source/continuum.
+// The terms of the two momentum equations on a cell
+// (doc/theory/two_fluid.md), apart so that each can be read and tested
+// alone (tests/continuum/momentum_terms): those integrated at the
+// quadrature points, and the lumped inertia, drag and particle terms of
+// each node. Private to source/continuum.
 #ifndef flotsam_source_continuum_momentum_terms_h
 #define flotsam_source_continuum_momentum_terms_h
 
@@ -11,6 +11,7 @@
 #include <deal.II/fe/fe_values.h>
 
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
 
 #include <flotsam/closures/kinetic_theory.h>
 #include <flotsam/continuum/two_fluid_parameters.h>
@@ -160,6 +161,35 @@ namespace flotsam::continuum::internal
               cell_matrix(i, j) += two_mu * SS + lambda * g_v[a] * g_w[b];
             }
       }
+  }
+
+  // The lumped integrals of one node of a cell [per unit volume times its
+  // volume]: int phi_v, and eps_g rho_g / dt, eps_m rho_m / dt and beta_gm
+  // times phi_v.
+  struct LumpedNode
+  {
+    double volume, inertia_gas, inertia_medium, drag;
+  };
+
+  // The lumped terms on the row of velocity dof i (one component of one
+  // phase at the node) and of the same component of the other phase at the
+  // node (partner): inertia a (u - u^n), the gas-medium drag
+  // beta (u - u_partner), implicit in both phases so that what one phase
+  // loses the other gains, and the particles' drag K (u - u^n) + f V with
+  // K their implicit coefficient and f their force density at u^n
+  // (ParticleSources).
+  inline void
+  add_lumped_node_terms(dealii::FullMatrix<double> &cell_matrix,
+                        dealii::Vector<double> &cell_rhs, const unsigned int i,
+                        const unsigned int partner, const bool is_gas, const LumpedNode &node,
+                        const double particle_coefficient_density, const double u_old,
+                        const double particle_force_density)
+  {
+    const double inertia              = is_gas ? node.inertia_gas : node.inertia_medium;
+    const double particle_coefficient = particle_coefficient_density * node.volume;
+    cell_matrix(i, i) += inertia + node.drag + particle_coefficient;
+    cell_matrix(i, partner) -= node.drag;
+    cell_rhs(i) += (inertia + particle_coefficient) * u_old + particle_force_density * node.volume;
   }
 } // namespace flotsam::continuum::internal
 

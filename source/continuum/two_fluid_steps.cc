@@ -194,17 +194,12 @@ namespace flotsam::continuum
               for (unsigned int w = 0; w < n_s; ++w)
                 cell_matrix(i, local_dof[w][comp[i]]) +=
                   is_gas ? conv_g(v, w) : conv_m(v, w);
-              // Lumped inertia, drag (implicit in both phases), particles.
-              const double inertia = is_gas ? l_ag[v] : l_am[v];
-              const double particle_coefficient =
-                (is_gas ? kg_l[lid[v]] : km_l[lid[v]]) * l_vol[v];
               const unsigned int k_v = node_velocity_lids[lid[v]][comp[i]];
-              cell_matrix(i, i) += inertia + l_drag[v] + particle_coefficient;
-              cell_matrix(i, local_dof[v][(comp[i] + dim) % (2 * dim)]) -= l_drag[v];
-              // The particle drag is f at u_old plus the implicit change
-              // (ParticleSources).
-              cell_rhs(i) += (inertia + particle_coefficient) * u_old_l[k_v] +
-                             f_l[k_v] * l_vol[v];
+              internal::add_lumped_node_terms(cell_matrix, cell_rhs, i,
+                                              local_dof[v][(comp[i] + dim) % (2 * dim)],
+                                              is_gas, {l_vol[v], l_ag[v], l_am[v], l_drag[v]},
+                                              is_gas ? kg_l[lid[v]] : km_l[lid[v]],
+                                              u_old_l[k_v], f_l[k_v]);
             }
           if (johnson_jackson && cell->at_boundary())
             add_johnson_jackson_friction(cell, local_dof, wall_face_values, cell_matrix);

@@ -179,6 +179,35 @@ namespace
     check_small("convection of f = x: largest |row / (eps rho u_x |cell| / 2^dim) - 1|", worst,
                 1.);
 
+    // The lumped terms of a node: rows 0 (gas) and 1 (medium) of one
+    // velocity component.
+    {
+      const continuum::internal::LumpedNode node{2e-6, 3., 50., 400.};
+      const double K_g = 1e3, K_m = 2e3, f_g = -5., f_m = 7., u_old_g = 0.2, u_old_m = -0.1;
+      FullMatrix<double> M(2, 2);
+      Vector<double>     b(2);
+      continuum::internal::add_lumped_node_terms(M, b, 0, 1, true, node, K_g, u_old_g, f_g);
+      continuum::internal::add_lumped_node_terms(M, b, 1, 0, false, node, K_m, u_old_m, f_m);
+      // At u = u^n the inertia and the particles' implicit part vanish:
+      // what is left is the drag between the phases and the particles'
+      // force f V.
+      const double drag_on_gas = -node.drag * (u_old_g - u_old_m);
+      check("gas row at u = u^n: b - M u = f_g V - beta (u_g - u_m) [N]",
+            b[0] - (M(0, 0) * u_old_g + M(0, 1) * u_old_m), f_g * node.volume + drag_on_gas,
+            1e-12);
+      check("medium row at u = u^n: b - M u = f_m V + beta (u_g - u_m) [N]",
+            b[1] - (M(1, 0) * u_old_g + M(1, 1) * u_old_m), f_m * node.volume - drag_on_gas,
+            1e-12);
+      // The drag only exchanges momentum: -beta both ways, so that the
+      // rows' drag forces sum to zero for any u_g, u_m.
+      check_small("gas-medium drag: |M_gm + beta| + |M_mg + beta|",
+                  std::abs(M(0, 1) + node.drag) + std::abs(M(1, 0) + node.drag), node.drag);
+      check("gas diagonal: a_g + beta + K_g V", M(0, 0),
+            node.inertia_gas + node.drag + K_g * node.volume, 1e-12);
+      check("medium diagonal: a_m + beta + K_m V", M(1, 1),
+            node.inertia_medium + node.drag + K_m * node.volume, 1e-12);
+    }
+
     // The medium's stress at a point, for each granular temperature model
     // as the input selects it; otherwise the defaults of the input
     // (magnetite of 0.2 mm packed at 0.6, 30 deg).
