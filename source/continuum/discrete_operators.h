@@ -241,6 +241,9 @@ namespace flotsam::continuum::internal
       : lid(lid)
       , velocity_lids(velocity_lids)
     {}
+    // It keeps references: no temporaries.
+    CellNodes(std::array<unsigned int, n> &&, const std::vector<std::array<unsigned int, 2 * dim>> &) =
+      delete;
 
     // A scalar field, from its local array.
     std::array<double, n>

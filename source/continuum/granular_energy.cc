@@ -39,6 +39,8 @@ namespace flotsam::continuum
   unsigned int
   TwoFluidSolver<dim>::solve_granular_temperature(const double dt)
   {
+    Assert(granular_energy != nullptr,
+           ExcMessage("Theta is a closure: there is no equation to solve"));
     TimerOutput::Scope t(timer, "continuum: granular temperature");
     const auto &m   = prm.medium;
     const double eta = 0.5 * (1. + m.restitution);

@@ -153,6 +153,6 @@ namespace flotsam::continuum
   {
     // sqrt(Theta) enters Lun's coefficients: a negative nodal value (one
     // not yet floored) counts as zero.
-    return lun_stress(std::max(s.nodal_theta, 0.), s, m);
+    return lun_stress(std::max(s.interpolated_theta, 0.), s, m);
   }
 } // namespace flotsam::continuum

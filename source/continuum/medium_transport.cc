@@ -270,7 +270,8 @@ namespace flotsam::continuum
     assign(u, owned_u);
     // (for the lumped volumes)
     update_nodal_closures();
-    assemble_momentum_matrix(dt);
+    // (Theta and P_kin do not enter the transport.)
+    (void)assemble_momentum_matrix(dt);
     assign(medium_diagonal, owned_diagonal);
     double clipped  = 0.;
     for (unsigned int n = 0; n < n_steps; ++n)

@@ -51,7 +51,12 @@ namespace flotsam::continuum
     , fe_velocity(FE_Q<dim>(1), 2 * dim)
     , dof_scalar(tria)
     , dof_velocity(tria)
-  {}
+  {
+    AssertThrow(prm.granular_temperature &&
+                  prm.granular_temperature->transported() == (granular_energy != nullptr),
+                ExcMessage("the only granular temperature model with a state of its own "
+                           "is the granular energy equation"));
+  }
 
   template <int dim>
   TwoFluidSolver<dim>::~TwoFluidSolver() = default;
@@ -619,7 +624,7 @@ namespace flotsam::continuum
             if (k == 1)
               {
                 update_nodal_closures();
-                const NodalKineticState kinetic = assemble_momentum_matrix(dt);
+                const LumpedClosureValues kinetic = assemble_momentum_matrix(dt);
                 if (!granular_energy)
                   take_closure_granular_temperature(kinetic);
                 assemble_pressure_matrix();

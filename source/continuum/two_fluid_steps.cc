@@ -83,7 +83,7 @@ namespace flotsam::continuum
   }
 
   template <int dim>
-  typename TwoFluidSolver<dim>::NodalKineticState
+  typename TwoFluidSolver<dim>::LumpedClosureValues
   TwoFluidSolver<dim>::assemble_momentum_matrix(const double dt)
   {
     TimerOutput::Scope t(timer, "continuum: momentum matrix");
@@ -154,6 +154,8 @@ namespace flotsam::continuum
           for (unsigned int q = 0; q < n_q; ++q)
             {
               const double JxW   = fv_s.JxW(q);
+              // (eps_p >= 0 at the quadrature points: the deposit weights
+              // and Q1's shape values there are positive.)
               const PhaseFractions f     = phase_fractions(fields.eps_m[q], fields.eps_p[q]);
               const double         em    = f.medium;
               const double         e_eff = f.medium_momentum;
@@ -262,7 +264,7 @@ namespace flotsam::continuum
 
   template <int dim>
   void
-  TwoFluidSolver<dim>::take_closure_granular_temperature(const NodalKineticState &kinetic)
+  TwoFluidSolver<dim>::take_closure_granular_temperature(const LumpedClosureValues &kinetic)
   {
     Assert(granular_energy == nullptr,
            ExcMessage("with the granular energy equation Theta is a state, not a closure"));

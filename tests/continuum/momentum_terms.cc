@@ -11,6 +11,12 @@
 //   viscosities and no coupling between them;
 // - convection: phi_v eps rho (u . grad phi_w) applied to f = x gives, in
 //   every row, int phi_v eps rho u_x = eps rho u_x |cell| / 2^dim;
+// - each node's lumped terms: at u = u^n only the gas-medium drag and
+//   the particles' force f V remain, the drag couples the phases with
+//   -beta both ways (it only exchanges momentum), the diagonals are
+//   a + beta + K V;
+// - the granular temperature models as the input selects them (the name
+//   selected; only pde has a Theta of its own);
 // - the medium's stress: none below the dilute limit (the freeboard);
 //   with the algebraic model the closure's Theta, P_kin, mu and lambda,
 //   Schaeffer's friction added at packing (below its cap); with the PDE

@@ -23,12 +23,13 @@ namespace flotsam::continuum
 
   // What a model reads at the point: eps_m (in [0, 1], at least the
   // kinetic theory's dilute limit), g0 of it, Theta interpolated from the
-  // nodes (the granular energy equation's state; the closures ignore it),
+  // nodes at the point (the granular energy equation's state; the closures
+  // ignore it),
   // beta_gm / eps_m (Lun's mu* takes it), and tr D and D : D of the
   // medium's strain rate D = sym grad u_m.
   struct KineticState
   {
-    double eps_m, g0, nodal_theta, beta_over_eps_m, trace_D, D_colon_D;
+    double eps_m, g0, interpolated_theta, beta_over_eps_m, trace_D, D_colon_D;
   };
 
   // How the medium's granular temperature Theta is found, and the kinetic
@@ -102,7 +103,7 @@ namespace flotsam::continuum
 
   // The granular energy equation (M7) with Lun et al.'s stresses: the
   // reference model. The solver integrates it (granular_energy.cc); the
-  // stress reads its nodal Theta.
+  // stress reads its Theta interpolated at the point.
   class GranularEnergyEquation final : public GranularTemperatureModel
   {
   public:

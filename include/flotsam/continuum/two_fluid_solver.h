@@ -316,7 +316,8 @@ namespace flotsam::continuum
     {
       return eps_m;
     }
-    // Theta: the state of the pde model, the closure's nodal value otherwise.
+    // Theta: the granular energy equation's state, the closure's nodal
+    // value otherwise.
     const Vector &
     granular_temperature() const
     {
@@ -342,7 +343,7 @@ namespace flotsam::continuum
     build_velocity_constraints();
     void
     update_nodal_closures();
-    struct NodalKineticState
+    struct LumpedClosureValues
     {
       Vector theta, p_kinetic;
     };
@@ -351,12 +352,12 @@ namespace flotsam::continuum
     // iterations only reassemble right-hand sides. Returns Theta and P_kin
     // of the granular temperature model at the state assembled, lumped
     // onto the nodes (owned): a closure model's nodal values of t^n.
-    NodalKineticState
+    [[nodiscard]] LumpedClosureValues
     assemble_momentum_matrix(double dt);
     // Theta and P_kin of a closure model (algebraic, constant) become its
     // nodal values of the step.
     void
-    take_closure_granular_temperature(const NodalKineticState &kinetic);
+    take_closure_granular_temperature(const LumpedClosureValues &kinetic);
     void
     add_johnson_jackson_friction(
       const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
@@ -524,9 +525,11 @@ namespace flotsam::continuum
 
     // State (ghosted): the iterate and the last accepted time level.
     Vector eps_m, eps_m_old, p, p_old, u, u_old;
-    // Theta is a state of the pde model (theta_old its accepted level) and
-    // a nodal closure value otherwise, like the rest, which are lagged by
-    // one outer iteration (ghosted).
+    // Theta is a state of the granular energy equation (theta_old its
+    // accepted level), or the closure's nodal value of t^n taken once per
+    // step (take_closure_granular_temperature); with the equation P_kin
+    // follows Theta and eps_m after every outer iteration, and the solid
+    // pressure is lagged by one (ghosted).
     Vector theta, theta_old, p_kinetic, solid_pressure, beta_gm;
     // Lumped quantities of the current momentum system (ghosted).
     // Per unit volume: a_k = eps_k rho_k / dt, the drag beta_gm, and the
