@@ -663,7 +663,6 @@ namespace flotsam
         record_momentum_budget(continuum_budget);
         time += last_dt;
         ++step_number;
-        adapt_mesh_if_due();
         if (time >= event_time(n_diagnostics, prm.control.diagnostics_interval) *
                       (1. - 1e-12))
           write_diagnostics();
@@ -671,6 +670,10 @@ namespace flotsam
             time >= event_time(n_snapshots, prm.control.output_interval) *
                       (1. - 1e-12))
           write_snapshot();
+        // After the records of the step: the fields that only the next
+        // step's assembly rebuilds on the new mesh (P_m, beta_gm) would be
+        // written as zeros.
+        adapt_mesh_if_due();
         write_checkpoint_if_due(false);
         report_progress(false);
         // Not after the last step: a checkpoint at the end time could not

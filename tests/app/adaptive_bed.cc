@@ -15,12 +15,15 @@
 // and where cells were coarsened (interpolation lost 1.5 % of it here
 // before the defect was put back). And that the mesh did change both ways,
 // that eps_m stayed in [0, packed + 0.02] and that the medium mass of the
-// whole run is conserved to 1e-10.
+// whole run is conserved to 1e-10. The snapshots, each at an adaptation,
+// hold the solid pressure and the gas-medium drag of the step.
 
 #include <deal.II/base/mpi.h>
 
 #include "../coupling/coupling_test_tools.h"
 #include "app_test_tools.h"
+
+#include <algorithm>
 
 int
 main(int argc, char **argv)
@@ -31,7 +34,8 @@ main(int argc, char **argv)
       set end time             = 0.3
       set output directory     = adaptive-bed
       set overwrite output     = true
-      set output interval      = 0
+      set output interval      = 0.05
+      set output format        = hdf5
       set diagnostics interval = 0.01
       set progress interval    = 0
       set timer summary        = false
@@ -107,5 +111,20 @@ main(int argc, char **argv)
                       series.front().at("medium_mass"),
                     1e-10);
   test::check_relative("particles at the end", series.back().at("n_particles"), 20, 0., 3);
+
+  // Every snapshot falls on an adaptation (0.05 s apart, adapted every
+  // 0.01 s): its closure fields must be those of the step, not zeros of the
+  // new mesh, which only the next step's assembly fills.
+  unsigned int with_closures = 0;
+  for (unsigned int n = 1; n <= 6; ++n)
+    {
+      const std::string file = "adaptive-bed/solution_0000" + std::to_string(n) + ".h5";
+      const auto        solid_pressure = test::read_dataset(file, "/P_m");
+      const auto        drag           = test::read_dataset(file, "/beta_gm");
+      with_closures += *std::max_element(solid_pressure.begin(), solid_pressure.end()) > 0. &&
+                       *std::max_element(drag.begin(), drag.end()) > 0.;
+    }
+  test::check_relative("snapshots at adaptations with P_m > 0 and beta_gm > 0 in the bed",
+                       with_closures, 6, 0.);
   return test::exit_code();
 }

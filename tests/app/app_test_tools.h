@@ -6,9 +6,12 @@
 
 #include <flotsam/simulation/simulation.h>
 
+#include <hdf5.h>
+
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace test
 {
@@ -55,6 +58,21 @@ namespace test
     flotsam::run_simulation(prm, false);
     std::cout.rdbuf(terminal);
     return log.str();
+  }
+
+  // A dataset of an HDF5 snapshot (solution_NNNNN.h5), as doubles.
+  inline std::vector<double>
+  read_dataset(const std::string &file_name, const std::string &name)
+  {
+    const hid_t         file  = H5Fopen(file_name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t         set   = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+    const hid_t         space = H5Dget_space(set);
+    std::vector<double> v(H5Sget_simple_extent_npoints(space));
+    H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Sclose(space);
+    H5Dclose(set);
+    H5Fclose(file);
+    return v;
   }
 } // namespace test
 

@@ -16,11 +16,9 @@
 //   of VTU).
 
 #include <deal.II/base/mpi.h>
-#include <deal.II/base/parameter_handler.h>
-
-#include <flotsam/simulation/simulation.h>
 
 #include "../coupling/coupling_test_tools.h"
+#include "app_test_tools.h"
 
 #include <hdf5.h>
 
@@ -35,9 +33,7 @@ namespace
   void
   run(const std::string &directory)
   {
-    dealii::ParameterHandler handler;
-    flotsam::Parameters::declare_parameters(handler);
-    handler.parse_input_from_string(R"(
+    test::run_application(R"(
       subsection simulation
         set dimension            = 2
         set end time             = 0.02
@@ -67,24 +63,6 @@ namespace
       subsection coupling
         set enabled = true
       end)");
-    flotsam::Parameters prm;
-    prm.parse_parameters(handler);
-    std::ostringstream log;
-    auto              *terminal = std::cout.rdbuf(log.rdbuf());
-    flotsam::run_simulation(prm, false);
-    std::cout.rdbuf(terminal);
-  }
-
-  std::vector<double>
-  read(const hid_t file, const std::string &name)
-  {
-    const hid_t         set   = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
-    const hid_t         space = H5Dget_space(set);
-    std::vector<double> v(H5Sget_simple_extent_npoints(space));
-    H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Sclose(space);
-    H5Dclose(set);
-    return v;
   }
 } // namespace
 
@@ -147,11 +125,10 @@ main(int argc, char **argv)
                                      std::sregex_iterator()),
                        9, 0.);
 
-  const hid_t file = H5Fopen((directory + "/solution_00000.h5").c_str(), H5F_ACC_RDONLY,
-                             H5P_DEFAULT);
-  const auto  nodes = read(file, "/nodes"), eps_m = read(file, "/eps_m"),
-             count = read(file, "/particles_per_cell");
-  H5Fclose(file);
+  const std::string first = directory + "/solution_00000.h5";
+  const auto        nodes = test::read_dataset(first, "/nodes"),
+             eps_m = test::read_dataset(first, "/eps_m"),
+             count = test::read_dataset(first, "/particles_per_cell");
   test::check_relative("nodes, each vertex once ((10 + 1) x (20 + 1))", nodes.size() / 2, 231,
                        0.);
   test::check_relative("cells of the particle counts", count.size(), 200, 0.);
@@ -163,13 +140,7 @@ main(int argc, char **argv)
   // bilinear eps_m (the mean of a cell's four vertex values times its
   // area), against timeseries.csv's medium mass at t = 0 (per metre of
   // depth) over the medium density, to the float32 precision of the values.
-  const std::vector<double> cell_vertices = [&] {
-    const hid_t f = H5Fopen((directory + "/solution_00000.h5").c_str(), H5F_ACC_RDONLY,
-                            H5P_DEFAULT);
-    const std::vector<double> c = read(f, "/cells");
-    H5Fclose(f);
-    return c;
-  }();
+  const std::vector<double> cell_vertices = test::read_dataset(first, "/cells");
   double volume = 0.;
   for (unsigned int c = 0; c < cell_vertices.size(); c += 4)
     {

@@ -9,11 +9,9 @@
 // - each format writes its files only.
 
 #include <deal.II/base/mpi.h>
-#include <deal.II/base/parameter_handler.h>
-
-#include <flotsam/simulation/simulation.h>
 
 #include "../continuum/continuum_test_tools.h"
+#include "app_test_tools.h"
 
 #include <hdf5.h>
 
@@ -26,9 +24,7 @@ namespace
   void
   run(const std::string &directory, const std::string &format)
   {
-    dealii::ParameterHandler handler;
-    flotsam::Parameters::declare_parameters(handler);
-    handler.parse_input_from_string(R"(
+    test::run_application(R"(
       subsection simulation
         set dimension            = 2
         set end time             = 0.2
@@ -58,12 +54,6 @@ namespace
       subsection continuum
         set enabled = false
       end)");
-    flotsam::Parameters prm;
-    prm.parse_parameters(handler);
-    std::ostringstream log;
-    auto              *terminal = std::cout.rdbuf(log.rdbuf());
-    flotsam::run_simulation(prm, false);
-    std::cout.rdbuf(terminal);
   }
 
   unsigned int
@@ -146,15 +136,8 @@ main(int argc, char **argv)
                     0.049);
 
   // the particle properties of the last snapshot
-  const auto read = [&](const std::string &name) {
-    const std::string   path  = "/snapshot_00004/" + name;
-    const hid_t         set   = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
-    const hid_t         space = H5Dget_space(set);
-    std::vector<double> v(H5Sget_simple_extent_npoints(space));
-    H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Sclose(space);
-    H5Dclose(set);
-    return v;
+  const auto read = [](const std::string &name) {
+    return test::read_dataset("snapshots-hdf5/particles.h5", "/snapshot_00004/" + name);
   };
   const auto   cls = read("density_class"), diameter = read("diameter"), density = read("density");
   unsigned int right = 0;
