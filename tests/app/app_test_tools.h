@@ -60,7 +60,8 @@ namespace test
     return log.str();
   }
 
-  // A dataset of an HDF5 snapshot (solution_NNNNN.h5), as doubles.
+  // A dataset of an HDF5 file the run wrote (solution_NNNNN.h5,
+  // particles.h5), as doubles.
   inline std::vector<double>
   read_dataset(const std::string &file_name, const std::string &name)
   {
