@@ -97,7 +97,25 @@ namespace flotsam
                       "needed fewer outer iterations than this and shrinks "
                       "by 0.8 after one that needed more; a step that does "
                       "not converge within 'continuum/maximum nonlinear "
-                      "iterations' is retried with half the step [-].");
+                      "iterations' is retried with 'retry fraction' of it "
+                      "[-].");
+    prm.declare_entry("retry fraction", "0.5", Double(0.01, 0.99),
+                      "A step whose attempt fails (the outer iterations do "
+                      "not converge, or eps_m leaves [0, packed + "
+                      "tolerance]) is retried with this fraction of its "
+                      "length; every further failure of the same step "
+                      "halves it [-].");
+    prm.declare_entry("step cap after rejection", "0", Double(0., 1.),
+                      "After a rejected attempt the steps stay below this "
+                      "fraction of the step that failed, the bound rising "
+                      "by 'step cap rise' per accepted step until it "
+                      "reaches the maximum time step; 0: no bound, the "
+                      "step grows back by 1.2 a step into the length that "
+                      "failed (doc/theory/numerics.md, \"The step size\") "
+                      "[-].");
+    prm.declare_entry("step cap rise", "1.02", Double(1.),
+                      "Factor by which the bound of 'step cap after "
+                      "rejection' rises per accepted step [-].");
     prm.declare_entry("dem steps per collision", "20", Double(1.),
                       "DEM step = smallest collision time t_c / this [-].");
     prm.leave_subsection();
@@ -134,6 +152,9 @@ namespace flotsam
     maximum_time_step       = prm.get_double("maximum time step");
     cfl                     = prm.get_double("cfl");
     target_outer_iterations = prm.get_integer("target outer iterations");
+    retry_fraction           = prm.get_double("retry fraction");
+    step_cap_after_rejection = prm.get_double("step cap after rejection");
+    step_cap_rise            = prm.get_double("step cap rise");
     dem_steps_per_collision = prm.get_double("dem steps per collision");
     prm.leave_subsection();
 

@@ -66,9 +66,10 @@ namespace flotsam::simulation_internal
   // message instead of failing in the middle of reading it. Checkpoints
   // written before the number existed read as format 0.
   // Format 2 added the separation statistics, format 3 the record of the
-  // mesh adaptations; formats 1 and 2 are still read, with the missing
-  // statistics starting empty at the resume.
-  constexpr unsigned int checkpoint_format = 3;
+  // mesh adaptations, format 4 the step cap after a rejection; formats 1
+  // to 3 are still read, with the missing statistics starting empty and no
+  // cap in force at the resume.
+  constexpr unsigned int checkpoint_format = 4;
   constexpr unsigned int checkpoint_format_without_separation = 1;
 
   // What a resumed run must agree with; also for the user to read.

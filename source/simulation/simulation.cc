@@ -8,6 +8,7 @@
 
 #include <flotsam/core/input_error.h>
 #include <flotsam/core/root_rank.h>
+#include <flotsam/core/step_size.h>
 #include <flotsam/core/version.h>
 #include <flotsam/io/run_log.h>
 #include <flotsam/simulation/mesh_adaptation.h>
@@ -177,7 +178,10 @@ namespace flotsam
           coupling->deposit_initial_volume(*dem, continuum->particle_sources());
       }
     if (!prm.control.resume)
-      proposed_dt = prm.control.initial_time_step;
+      {
+        proposed_dt = prm.control.initial_time_step;
+        step_cap    = prm.control.maximum_time_step;
+      }
     check_output_directory();
     print_setup();
   }
@@ -435,8 +439,8 @@ namespace flotsam
     return gap < 2. * dt ? 0.5 * gap : dt;
   }
 
-  // doc/theory/numerics.md steps 3-7; a rejected step is retried with half the
-  // step. Returns the step taken.
+  // doc/theory/numerics.md steps 3-7; a rejected step is retried with a
+  // shorter one (core/step_size.h). Returns the step taken.
   template <int dim>
   double
   Simulation<dim>::advance_continuum(double dt)
@@ -444,7 +448,8 @@ namespace flotsam
     if (!continuum)
       return dt;
     TimerOutput::Scope t(timer, "continuum");
-    unsigned int rejected = 0;
+    unsigned int rejected        = 0;
+    double       first_failed_dt = 0.;
     while (true)
       {
         const auto report = continuum->advance(dt);
@@ -452,16 +457,11 @@ namespace flotsam
           {
             last_nonlinear_iterations = report.nonlinear_iterations;
             last_linear_iterations    = report.linear_iterations;
-            // Steer towards the target count: fewer outer iterations than
-            // that means the step could be longer; more means the next one
-            // risks a rejection, which costs a whole failed attempt.
-            const unsigned int n      = report.nonlinear_iterations;
-            const unsigned int target = prm.control.target_outer_iterations;
-            const double growth = n < target ? 1.2 : (n > target ? 0.8 : 1.);
-            proposed_dt = std::min(prm.control.maximum_time_step,
-                                   std::max(proposed_dt, dt) * growth);
-            if (rejected > 0)
-              proposed_dt = dt;
+            const StepProposal next =
+              propose_next_step(prm.control, {proposed_dt, step_cap}, dt,
+                                report.nonlinear_iterations, rejected, first_failed_dt);
+            proposed_dt = next.step;
+            step_cap    = next.cap;
             n_rejected_steps += rejected;
             if (step_log)
               step_log->write_row({{"time", time + dt},
@@ -474,11 +474,14 @@ namespace flotsam
           }
         ++rejected;
         ++rejections_by_kind[report.failure_kind];
-        dt *= 0.5;
+        if (rejected == 1)
+          first_failed_dt = dt;
+        const double failed_dt = dt;
+        dt = retry_step(prm.control, failed_dt, rejected);
         if (dt < prm.control.minimum_time_step)
           throw RunError("the continuum step failed at t = " +
                          std::to_string(time) + " s even with dt = " +
-                         std::to_string(2 * dt) + " s: " + report.failure);
+                         std::to_string(failed_dt) + " s: " + report.failure);
         if (prm.control.report_rejected_steps)
           pcout << "flotsam: step rejected at t = " << time << " s ("
                 << report.failure << "); retrying with dt = " << dt << " s"

@@ -137,6 +137,10 @@ namespace flotsam
       archive &adaptation_bytes &n_adaptations &fewest_cells &most_cells
         &largest_medium_mass_change &largest_particle_volume_change
           &particles_changed_by_adaptation;
+    if (Archive::is_saving::value || loaded_checkpoint_format >= 4)
+      archive &step_cap;
+    else
+      step_cap = prm.control.maximum_time_step;
   }
 
   // The coarse mesh of the input, refined and partitioned as in the checkpoint.

@@ -1,9 +1,9 @@
 // A resumed run is the same run, to the last bit, on one rank
 // (doc/running.md "Checkpoints and resuming"): the demo's bubbling bed
 // (20 mm cells, 500 particles of 6.7 mm in five density classes, Theta from
-// the PDE, Johnson-Jackson walls) from rest to 0.2 s with a checkpoint at
-// 0.1 s, against the same run stopped at 0.1 s and resumed from that
-// checkpoint. The bed is chaotic: before the coupling summed the particles
+// the PDE, Johnson-Jackson walls; the step cap after a rejection of the
+// 5 mm case files) from rest to 0.2 s with a checkpoint at 0.07 s, against
+// the same run stopped at 0.07 s and resumed from that checkpoint. The bed is chaotic: before the coupling summed the particles
 // in the order of their ids (it summed them in hash-table order, which a
 // resumed run does not share), the first row after the resume already
 // differed in the 8th digit, and the runs parted after a few tenths of a
@@ -13,9 +13,12 @@
 // column of every row), and so are the final checkpoints, whose mesh data
 // hold every field and particle property in binary and whose state holds
 // the counters, the time-step control and the statistics at full precision.
+// The checkpoint falls a few steps after a rejected attempt, while the step
+// cap is in force (checked from continuum_steps.csv), so that a resume that
+// lost the cap would take other steps.
 // And writing a checkpoint does not change a run (it re-sorts the
 // particles, which once changed the order of the sums over them): the CSVs
-// of the run equal those of one without the checkpoint at 0.1 s, as they
+// of the run equal those of one without the checkpoint at 0.07 s, as they
 // must for a stop by SIGTERM or the wall-time limit, which the uninterrupted
 // run does not share.
 // That the bed is stirred (a mean medium speed above 1 cm/s at the end)
@@ -28,6 +31,7 @@
 
 #include "../coupling/coupling_test_tools.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -48,6 +52,8 @@ namespace
       set minimum time step       = 1e-7
       set maximum time step       = 1e-3
       set cfl                     = 0.3
+      set retry fraction           = 0.7
+      set step cap after rejection = 0.8
       set dem steps per collision = 20
     end
     subsection geometry
@@ -138,9 +144,9 @@ int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  run("bitwise-whole", 0.2, false, 0.1);
-  run("bitwise-parts", 0.1, false, 0.1);
-  run("bitwise-parts", 0.2, true, 0.1);
+  run("bitwise-whole", 0.2, false, 0.07);
+  run("bitwise-parts", 0.07, false, 0.07);
+  run("bitwise-parts", 0.2, true, 0.07);
   run("bitwise-plain", 0.2, false, 0.);
 
   const std::filesystem::path whole("bitwise-whole"), parts("bitwise-parts"),
@@ -160,8 +166,24 @@ main(int argc, char **argv)
        {"timeseries.csv", "continuum_steps.csv", "budget.csv", "layers.csv",
         "separation.csv"})
     test::check_relative(file + ": the same bytes with and without the checkpoint "
-                                "at 0.1 s (1 = yes)",
+                                "at 0.07 s (1 = yes)",
                          same(whole / file, plain / file), 1., 0., 1);
+  {
+    // The cap at the checkpoint: 0.8 of the first failed attempt of the
+    // last step before it that had one (its accepted retry was 0.7 of that,
+    // halved for every further failure), times 1.02 per accepted step since.
+    double cap = 1e-3;
+    for (const auto &step : test::read_rows("bitwise-whole/continuum_steps.csv"))
+      if (step.at("time") <= 0.07 + 1e-12)
+        {
+          const double failures = step.at("rejected_attempts");
+          cap = failures > 0. ? 0.8 * step.at("dt") / (0.7 * std::pow(0.5, failures - 1.)) :
+                                std::min(1e-3, 1.02 * cap);
+        }
+    test::check_below("step cap at the checkpoint [s] (below the maximum step: "
+                      "in force)",
+                      cap, 0.99e-3);
+  }
   const auto rows = test::read_rows("bitwise-whole/timeseries.csv");
   test::check_relative("timeseries.csv rows (0, 0.01, ..., 0.2 s)", rows.size(), 21, 0., 3);
   test::check_above("mean medium speed at 0.2 s [m/s] (the bed is stirred)",

@@ -37,6 +37,9 @@ namespace flotsam
     double       maximum_time_step;
     double       cfl;
     unsigned int target_outer_iterations;
+    double       retry_fraction;
+    double       step_cap_after_rejection; // 0: none
+    double       step_cap_rise;
     double       dem_steps_per_collision;
 
     static void

@@ -141,6 +141,7 @@ namespace flotsam
     unsigned int loaded_checkpoint_format = 0;
 
     double       time = 0., last_dt = 0., proposed_dt = 0.;
+    double       step_cap = 0.; // core/step_size.h
     unsigned int last_nonlinear_iterations = 0, last_linear_iterations = 0,
                  n_rejected_steps = 0;
     unsigned int step_number = 0, n_diagnostics = 0, n_snapshots = 0;
