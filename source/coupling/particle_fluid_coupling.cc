@@ -14,6 +14,8 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/vector.h>
 
+#include <deal.II/particles/particle_handler.h>
+
 #include <deal.II/dofs/dof_tools.h>
 
 #include <flotsam/closures/drag.h>
@@ -24,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 namespace flotsam::coupling
@@ -46,13 +49,15 @@ namespace flotsam::coupling
     const CouplingParameters             &parameters,
     const continuum::TwoFluidParameters  &fluid,
     const dem::DEMParameters             &particles,
-    const continuum::TwoFluidSolver<dim> &continuum)
+    const continuum::TwoFluidSolver<dim> &continuum,
+    const KernelWidth                     width)
     : prm(parameters)
     , fluid(fluid)
     , particles(particles)
     , continuum(continuum)
     , particle_volume(M_PI * std::pow(particles.diameter, 3) / 6.)
     , depth(dim == 2 ? particles.slab_thickness : 1.)
+    , width(width)
     , radius(parameters.kernel_radius * particles.diameter)
   {}
 
@@ -61,7 +66,7 @@ namespace flotsam::coupling
 
   template <int dim>
   void
-  ParticleFluidCoupling<dim>::reinit()
+  ParticleFluidCoupling<dim>::reinit(const dem::DEMSolver<dim> &dem)
   {
     const auto &dof_s = continuum.scalar_dof_handler();
     const auto &dof_v = continuum.velocity_dof_handler();
@@ -85,7 +90,9 @@ namespace flotsam::coupling
     TrilinosWrappers::MPI::Vector volume(dof_s.locally_owned_dofs(), comm);
     std::vector<types::global_dof_index> dofs(n_vertices);
     Vector<double>                       local(n_vertices);
-    double largest_cell = 0., smallest = std::numeric_limits<double>::max();
+    const auto &handler = dem.particle_handler();
+    double largest = 0., largest_holding_particles = 0.,
+           smallest = std::numeric_limits<double>::max();
     for (const auto &cell : dof_s.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -93,14 +100,22 @@ namespace flotsam::coupling
           // Q1 on a box: int phi_v = |cell| / 2^dim for every vertex.
           local = cell->measure() / n_vertices;
           hanging.distribute_local_to_global(local, dofs, volume);
-          largest_cell = std::max(largest_cell, cell->diameter());
-          smallest     = std::min(smallest, cell->minimum_vertex_distance());
+          largest  = std::max(largest, cell->diameter());
+          smallest = std::min(smallest, cell->minimum_vertex_distance());
+          if (handler.n_particles_in_cell(cell) > 0)
+            largest_holding_particles = std::max(largest_holding_particles, cell->diameter());
         }
     volume.compress(VectorOperation::add);
-    largest_cell       = Utilities::MPI::max(largest_cell, comm);
+    largest_cell       = Utilities::MPI::max(largest, comm);
     smallest_cell_size = Utilities::MPI::min(smallest, comm);
-    // A kernel narrower than a cell could miss every node.
-    radius = std::max(prm.kernel_radius * particles.diameter, largest_cell);
+    // A kernel narrower than its particle's cell could miss every node; one
+    // as wide as the coarsest cell of an adaptive mesh spreads the particles
+    // over its 20 mm cells even where they sit in 5 mm ones
+    // (doc/theory/coupling.md, "The kernel's width").
+    radius = std::max(prm.kernel_radius * particles.diameter,
+                      width == KernelWidth::coarsest_cell ?
+                        largest_cell :
+                        Utilities::MPI::max(largest_holding_particles, comm));
 
     // The table of the locally owned unconstrained nodes, then of all.
     std::vector<Node> mine;
@@ -156,6 +171,21 @@ namespace flotsam::coupling
           nodes.push_back(n);
         }
 
+    sort_nodes_into_buckets();
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::use_widest_kernel()
+  {
+    radius = widest_kernel_radius();
+    sort_nodes_into_buckets();
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::sort_nodes_into_buckets()
+  {
     Point<dim> upper = nodes.front().position;
     origin           = upper;
     for (const auto &n : nodes)
@@ -465,19 +495,22 @@ namespace flotsam::coupling
   }
 
   template <int dim>
-  void
-  ParticleFluidCoupling<dim>::kernel_weights(const Point<dim>          &x,
-                                             std::vector<unsigned int> &near,
-                                             std::vector<double>       &weights) const
+  double
+  ParticleFluidCoupling<dim>::gather_nodes(const Point<dim>          &x,
+                                           const double               r,
+                                           std::vector<unsigned int> &near,
+                                           std::vector<double>       &weights) const
   {
     near.clear();
     weights.clear();
+    // The buckets are 'radius' wide: a wider r searches more of them.
+    const int            reach = static_cast<int>(std::ceil(r / radius - 1e-12));
     std::array<int, dim> lo, hi;
     for (unsigned int d = 0; d < dim; ++d)
       {
         const int b = static_cast<int>(std::floor((x[d] - origin[d]) / radius));
-        lo[d]       = std::max(b - 1, 0);
-        hi[d]       = std::min(b + 1, static_cast<int>(n_buckets[d]) - 1);
+        lo[d]       = std::max(b - reach, 0);
+        hi[d]       = std::min(b + reach, static_cast<int>(n_buckets[d]) - 1);
       }
     double               sum = 0.;
     std::array<int, dim> b   = lo;
@@ -485,7 +518,7 @@ namespace flotsam::coupling
       {
         for (const unsigned int j : buckets[bucket_of(b)])
           {
-            const double w = kernel_shape(x.distance(nodes[j].position) / radius);
+            const double w = kernel_shape(x.distance(nodes[j].position) / r);
             if (w > 0.)
               {
                 near.push_back(j);
@@ -501,6 +534,28 @@ namespace flotsam::coupling
           }
         if (d == dim)
           break;
+      }
+    return sum;
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::kernel_weights(const Point<dim>          &x,
+                                             std::vector<unsigned int> &near,
+                                             std::vector<double>       &weights) const
+  {
+    double sum = gather_nodes(x, radius, near, weights);
+    if (sum == 0. && widest_kernel_radius() > radius)
+      {
+        if (!widened)
+          std::cout << "flotsam: warning: a particle at " << x
+                    << " m is in a cell wider than the kernel radius " << radius
+                    << " m; its kernel widens to " << widest_kernel_radius()
+                    << " m (refine around particles with a larger particle margin; "
+                       "shown once)"
+                    << std::endl;
+        widened = true;
+        sum     = gather_nodes(x, widest_kernel_radius(), near, weights);
       }
     AssertThrow(sum > 0., ExcMessage("a particle has no mesh node within the kernel radius"));
     for (double &w : weights)
@@ -600,7 +655,7 @@ namespace flotsam::coupling
     const dem::DEMSolver<dim>                                &dem,
     typename continuum::TwoFluidSolver<dim>::ParticleSources &sources)
   {
-    reinit();
+    reinit(dem);
     deposit(dem, sources, false);
     sources.eps_p_old = sources.eps_p;
   }

@@ -1,3 +1,6 @@
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/mpi.h>
+
 #include <deal.II/distributed/tria.h>
 
 #include <deal.II/particles/particle_handler.h>
@@ -5,6 +8,7 @@
 #include <flotsam/core/input_error.h>
 #include <flotsam/simulation/mesh_adaptation.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace flotsam
@@ -53,7 +57,20 @@ namespace flotsam
                       "Simulated time between mesh adaptations; 0: every 'interval' "
                       "steps [s].");
     prm.declare_entry("refine around particles", "false", Patterns::Bool(),
-                      "Refine the cells holding particles to the maximum level too [-].");
+                      "Refine the cells holding particles, and those within "
+                      "'particle margin' of one, to the maximum level too, "
+                      "from the start of the run; they are not coarsened "
+                      "while a particle is that near [-].");
+    prm.declare_entry("particle margin", "0", Patterns::Double(0.),
+                      "With 'refine around particles': the distance from a "
+                      "particle's centre within which cells are refined. The "
+                      "kernel's reach (coupling/kernel radius diameters) plus "
+                      "the distance a particle travels between adaptations "
+                      "keeps every particle and its kernel on cells of the "
+                      "maximum level, and the kernel as narrow as on a uniform "
+                      "mesh of them (doc/theory/adaptivity.md, \"Refinement "
+                      "around particles\"); 0: the cells holding particles "
+                      "only [m].");
     prm.declare_entry("particle weight", "0", Patterns::Double(0.),
                       "Work of one particle in the partition of the mesh among MPI "
                       "ranks, in cells (each cell weighs 1); 0: cells only. Applied "
@@ -79,6 +96,7 @@ namespace flotsam
     interval          = prm.get_integer("interval");
     time_interval     = prm.get_double("time interval");
     refine_around_particles = prm.get_bool("refine around particles");
+    particle_margin         = prm.get_double("particle margin");
     particle_weight         = prm.get_double("particle weight");
     prm.leave_subsection();
     if (minimum_level > maximum_level)
@@ -142,6 +160,110 @@ namespace flotsam
   }
 
   template <int dim>
+  std::vector<bool>
+  cells_near_particles(const parallel::distributed::Triangulation<dim, dim> &tria,
+                       const dem::DEMSolver<dim>                            &dem,
+                       const double                                          margin)
+  {
+    std::vector<bool> near(tria.n_active_cells(), false);
+    const auto       &handler = dem.particle_handler();
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        near[cell->active_cell_index()] = handler.n_particles_in_cell(cell) > 0;
+    if (margin <= 0.)
+      return near;
+    // Every rank needs every particle: a particle a few cells beyond the
+    // partition boundary is no ghost, and there are at most a few thousand.
+    std::vector<Point<dim>> local(dem.positions().begin(),
+                                  dem.positions().begin() + dem.n_local());
+    std::vector<Point<dim>> all;
+    for (const auto &part : Utilities::MPI::all_gather(tria.get_communicator(), local))
+      all.insert(all.end(), part.begin(), part.end());
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned() && !near[cell->active_cell_index()])
+        {
+          const BoundingBox<dim> box = cell->bounding_box();
+          for (const Point<dim> &x : all)
+            {
+              // Distance from x to the box: zero inside it.
+              double d2 = 0.;
+              for (unsigned int k = 0; k < dim; ++k)
+                {
+                  const double gap = std::max({box.lower_bound(k) - x[k], 0., x[k] - box.upper_bound(k)});
+                  d2 += gap * gap;
+                }
+              if (d2 <= margin * margin)
+                {
+                  near[cell->active_cell_index()] = true;
+                  break;
+                }
+            }
+        }
+    return near;
+  }
+
+  namespace
+  {
+    // Executes the flags set on tria, carrying the particles and the fields.
+    template <int dim>
+    MeshChange
+    execute_with_transfer(parallel::distributed::Triangulation<dim, dim> &tria,
+                          dem::DEMSolver<dim>                            &dem,
+                          continuum::TwoFluidSolver<dim>                 *continuum)
+    {
+      tria.prepare_coarsening_and_refinement();
+      MeshChange change;
+      for (const auto &cell : tria.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            change.refined += cell->refine_flag_set() ? 1 : 0;
+            change.coarsened += cell->coarsen_flag_set() ? 1 : 0;
+          }
+      change.refined   = Utilities::MPI::sum(change.refined, tria.get_communicator());
+      change.coarsened = Utilities::MPI::sum(change.coarsened, tria.get_communicator());
+      auto &handler = dem.particle_handler();
+      handler.prepare_for_coarsening_and_refinement();
+      if (continuum)
+        continuum->prepare_for_mesh_change();
+      tria.execute_coarsening_and_refinement();
+      handler.unpack_after_coarsening_and_refinement();
+      dem.reinit_after_mesh_change();
+      if (continuum)
+        continuum->reinit_after_mesh_change();
+      return change;
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  refine_around_particles_before_run(parallel::distributed::Triangulation<dim, dim> &tria,
+                                     dem::DEMSolver<dim>                            &dem,
+                                     continuum::TwoFluidSolver<dim>                 &continuum,
+                                     const MeshAdaptationParameters                 &prm)
+  {
+    for (unsigned int pass = 0; pass < prm.maximum_level; ++pass)
+      {
+        dem.prepare_for_mesh_change();
+        const std::vector<bool> near = cells_near_particles(tria, dem, prm.particle_margin);
+        unsigned int            flagged = 0;
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->is_locally_owned() && near[cell->active_cell_index()] &&
+              static_cast<unsigned int>(cell->level()) < prm.maximum_level)
+            {
+              cell->set_refine_flag();
+              ++flagged;
+            }
+        if (Utilities::MPI::sum(flagged, tria.get_communicator()) == 0)
+          {
+            // Nothing to refine: the DEM's state is rebuilt as after a change.
+            dem.reinit_after_mesh_change();
+            return;
+          }
+        execute_with_transfer(tria, dem, &continuum);
+      }
+  }
+
+  template <int dim>
   MeshChange
   adapt_mesh(parallel::distributed::Triangulation<dim, dim> &tria,
              dem::DEMSolver<dim>                            &dem,
@@ -149,15 +271,9 @@ namespace flotsam
              const MeshAdaptationParameters                 &prm)
   {
     dem.prepare_for_mesh_change();
-    auto &handler = dem.particle_handler();
     std::vector<bool> has_particles;
     if (!continuum || prm.refine_around_particles)
-      {
-        has_particles.assign(tria.n_active_cells(), false);
-        for (const auto &cell : tria.active_cell_iterators())
-          if (cell->is_locally_owned())
-            has_particles[cell->active_cell_index()] = handler.n_particles_in_cell(cell) > 0;
-      }
+      has_particles = cells_near_particles(tria, dem, continuum ? prm.particle_margin : 0.);
     if (!continuum)
       {
         // The particles alone: refined where they are, coarse elsewhere.
@@ -193,25 +309,7 @@ namespace flotsam
                 }
             }
       }
-    tria.prepare_coarsening_and_refinement();
-    MeshChange change;
-    for (const auto &cell : tria.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          change.refined += cell->refine_flag_set() ? 1 : 0;
-          change.coarsened += cell->coarsen_flag_set() ? 1 : 0;
-        }
-    change.refined   = Utilities::MPI::sum(change.refined, tria.get_communicator());
-    change.coarsened = Utilities::MPI::sum(change.coarsened, tria.get_communicator());
-    handler.prepare_for_coarsening_and_refinement();
-    if (continuum)
-      continuum->prepare_for_mesh_change();
-    tria.execute_coarsening_and_refinement();
-    handler.unpack_after_coarsening_and_refinement();
-    dem.reinit_after_mesh_change();
-    if (continuum)
-      continuum->reinit_after_mesh_change();
-    return change;
+    return execute_with_transfer(tria, dem, continuum);
   }
 
   template void
@@ -226,6 +324,20 @@ namespace flotsam
   template void
   flag_cells_by_thresholds<3>(Triangulation<3, 3> &, const dealii::Vector<float> &,
                               const std::vector<bool> &, const MeshAdaptationParameters &);
+  template std::vector<bool>
+  cells_near_particles<2>(const parallel::distributed::Triangulation<2, 2> &,
+                          const dem::DEMSolver<2> &, double);
+  template std::vector<bool>
+  cells_near_particles<3>(const parallel::distributed::Triangulation<3, 3> &,
+                          const dem::DEMSolver<3> &, double);
+  template void
+  refine_around_particles_before_run<2>(parallel::distributed::Triangulation<2, 2> &,
+                                        dem::DEMSolver<2> &, continuum::TwoFluidSolver<2> &,
+                                        const MeshAdaptationParameters &);
+  template void
+  refine_around_particles_before_run<3>(parallel::distributed::Triangulation<3, 3> &,
+                                        dem::DEMSolver<3> &, continuum::TwoFluidSolver<3> &,
+                                        const MeshAdaptationParameters &);
   template MeshChange
   adapt_mesh<2>(parallel::distributed::Triangulation<2, 2> &,
                 dem::DEMSolver<2> &,

@@ -66,10 +66,12 @@ namespace flotsam::simulation_internal
   // message instead of failing in the middle of reading it. Checkpoints
   // written before the number existed read as format 0.
   // Format 2 added the separation statistics, format 3 the record of the
-  // mesh adaptations, format 4 the step cap after a rejection; formats 1
-  // to 3 are still read, with the missing statistics starting empty and no
-  // cap in force at the resume.
-  constexpr unsigned int checkpoint_format = 4;
+  // mesh adaptations, format 4 the step cap after a rejection, format 5
+  // the coupling kernel's radius (chosen by the particles' cells); formats
+  // 1 to 4 are still read, with the missing statistics starting empty, no
+  // cap in force and the widest kernel (the rule of their time) at the
+  // resume.
+  constexpr unsigned int checkpoint_format = 5;
   constexpr unsigned int checkpoint_format_without_separation = 1;
 
   // What a resumed run must agree with; also for the user to read.

@@ -151,13 +151,20 @@ namespace flotsam
         continuum->setup();
         if (prm.coupling.enabled && prm.particles.number_per_density > 0)
           {
+            // Only particles kept on the finest cells keep a kernel sized by
+            // their cells from jumping as they move (doc/theory/coupling.md).
+            const bool on_finest_cells =
+              prm.adaptation.enabled && prm.adaptation.refine_around_particles;
             coupling = std::make_unique<coupling::ParticleFluidCoupling<dim>>(
-              prm.coupling, prm.fluid, prm.particles, *continuum);
-            coupling->reinit();
+              prm.coupling, prm.fluid, prm.particles, *continuum,
+              on_finest_cells ? coupling::KernelWidth::cells_with_particles :
+                                coupling::KernelWidth::coarsest_cell);
+            coupling->reinit(*dem);
             // The kernel of a particle resting on the packed medium would
             // put its volume into the bed's top nodes, where eps_g would
-            // fall below the packed void fraction (P* of 1e11 Pa).
-            clearance = coupling->kernel_radius();
+            // fall below the packed void fraction (P* of 1e11 Pa); before
+            // the particles are there, the widest kernel stands for theirs.
+            clearance = coupling->widest_kernel_radius();
           }
       }
     snapshots = std::make_unique<io::SnapshotWriter<dim>>(
@@ -170,7 +177,13 @@ namespace flotsam
     if (prm.control.resume)
       resume_from_checkpoint();
     else
-      dem->insert_random_particles(clearance);
+      {
+        dem->insert_random_particles(clearance);
+        if (continuum && prm.adaptation.enabled && prm.adaptation.refine_around_particles)
+          refine_around_particles_before_run(tria, *dem, *continuum, prm.adaptation);
+        if (coupling)
+          coupling->reinit(*dem);
+      }
     if (coupling)
       {
         dem->set_fluid_force_model(coupling.get());
@@ -218,9 +231,12 @@ namespace flotsam
               << ", gas walls " << (f.gas_wall_slip ? "free slip" : "no slip")
               << ", gas-medium drag Gidaspow"
               << (f.drag_switch == closures::DragSwitch::arctan_blend ? " (blended)" : "")
-              << (coupling ? "; particles coupled (gas drag Gidaspow, medium drag Syamlal)" :
-                             "")
-              << std::endl;
+              << (coupling ? "; particles coupled (gas drag Gidaspow, medium drag Syamlal, "
+                             "kernel radius " :
+                             "");
+        if (coupling)
+          pcout << 1e3 * coupling->kernel_radius() << " mm)";
+        pcout << std::endl;
         if (!f.granular_temperature->transported() || !jj)
           pcout << "flotsam: note: the reference cases use the granular energy PDE and "
                    "Johnson-Jackson medium walls (medium/granular temperature model = pde, "

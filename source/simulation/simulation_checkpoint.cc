@@ -141,6 +141,13 @@ namespace flotsam
       archive &step_cap;
     else
       step_cap = prm.control.maximum_time_step;
+    if (coupling)
+      {
+        if (Archive::is_saving::value || loaded_checkpoint_format >= 5)
+          coupling->serialize_kernel_radius(archive);
+        else
+          coupling->use_widest_kernel();
+      }
   }
 
   // The coarse mesh of the input, refined and partitioned as in the checkpoint.

@@ -122,7 +122,9 @@ namespace test
     CoupledBed(const std::string                                       &parameters,
                const std::vector<flotsam::dem::ParticleSeed<dim>>      &seeds,
                std::function<void(dealii::parallel::distributed::Triangulation<dim, dim> &)>
-                 refine = {})
+                 refine = {},
+               const flotsam::coupling::KernelWidth kernel_width =
+                 flotsam::coupling::KernelWidth::coarsest_cell)
       : tria(MPI_COMM_WORLD)
       , mapping(1)
       , timer(MPI_COMM_WORLD, std::cout, dealii::TimerOutput::never,
@@ -143,8 +145,8 @@ namespace test
         prm.control.dem_steps_per_collision);
       dem->insert_particles(seeds);
       coupling = std::make_unique<flotsam::coupling::ParticleFluidCoupling<dim>>(
-        prm.coupling, prm.fluid, prm.particles, *continuum);
-      coupling->reinit();
+        prm.coupling, prm.fluid, prm.particles, *continuum, kernel_width);
+      coupling->reinit(*dem);
       dem->set_fluid_force_model(coupling.get());
       coupling->deposit_initial_volume(*dem, continuum->particle_sources());
     }

@@ -12,6 +12,7 @@
 #include <flotsam/dem/dem_parameters.h>
 #include <flotsam/dem/dem_solver.h>
 
+#include <algorithm>
 #include <array>
 #include <map>
 #include <memory>
@@ -62,6 +63,16 @@ namespace flotsam::coupling
   // exactly, next to walls and across MPI ranks as well (each particle is
   // deposited by the rank that owns it, onto nodes of any rank). Cells must
   // be axis-aligned boxes (the bed mesh and its refinements are).
+  // The cells whose largest diagonal is the kernel's least radius
+  // (doc/theory/coupling.md, "The kernel's width"): every cell of the mesh,
+  // or those holding particles, which only an adaptive mesh that keeps the
+  // particles on its finest cells keeps from jumping between levels.
+  enum class KernelWidth
+  {
+    coarsest_cell,
+    cells_with_particles
+  };
+
   template <int dim>
   class ParticleFluidCoupling : public dem::FluidForceModel<dim>
   {
@@ -69,13 +80,15 @@ namespace flotsam::coupling
     ParticleFluidCoupling(const CouplingParameters              &parameters,
                           const continuum::TwoFluidParameters   &fluid,
                           const dem::DEMParameters              &particles,
-                          const continuum::TwoFluidSolver<dim>  &continuum);
+                          const continuum::TwoFluidSolver<dim>  &continuum,
+                          KernelWidth width = KernelWidth::coarsest_cell);
     ~ParticleFluidCoupling() override;
 
-    // The node table and the lumped volumes of the current mesh; after
-    // every mesh change (it drops the cached cells).
+    // The node table and the lumped volumes of the current mesh, and the
+    // kernel radius for the particles where they are now; after every mesh
+    // change (it drops the cached cells).
     void
-    reinit();
+    reinit(const dem::DEMSolver<dim> &dem);
 
     // A DEM sub-cycle starts with the current continuum fields: the cached
     // field values are refreshed, the sums restart, and each particle's
@@ -146,11 +159,43 @@ namespace flotsam::coupling
     Tensor<1, dim>
     total_particle_drag() const;
 
-    // The kernel radius, at least the largest cell diagonal [m].
+    // The kernel radius: 'kernel radius' particle diameters, but at least
+    // the largest diagonal of the mesh or, with cells_with_particles, of
+    // the cells that held particles at the last reinit()
+    // (doc/theory/coupling.md, "The kernel's width") [m]. A particle that
+    // has since moved into a cell wider than that gets the widest radius
+    // below, with a warning.
     double
     kernel_radius() const
     {
       return radius;
+    }
+    // The radius for a particle anywhere on the mesh: at least the largest
+    // cell diagonal of the whole mesh [m].
+    double
+    widest_kernel_radius() const
+    {
+      return std::max(radius, largest_cell);
+    }
+    // For a checkpoint (format 5 on): the radius of the last reinit(),
+    // which the particles of that time chose. Loading it rebuilds the node
+    // buckets; use_widest_kernel() stands for it with older checkpoints,
+    // whose runs used the widest radius throughout.
+    template <class Archive>
+    void
+    serialize_kernel_radius(Archive &ar)
+    {
+      ar &radius;
+      if (Archive::is_loading::value)
+        sort_nodes_into_buckets();
+    }
+    void
+    use_widest_kernel();
+    // Whether a kernel has had to widen since the start of this run part.
+    bool
+    kernel_widened() const
+    {
+      return widened;
     }
     // For a checkpoint, taken after deposit(): what the next deposit needs
     // of the past (the averages themselves are already on the mesh).
@@ -238,19 +283,33 @@ namespace flotsam::coupling
               CellCache                                                   &cache) const;
 
     // Deposition: the nodes within the kernel radius of x and their weights
-    // K_j, normalised (sum m_j K_j = 1).
+    // K_j, normalised (sum m_j K_j = 1); with the widest radius if none is
+    // within the kernel radius.
     void
     kernel_weights(const Point<dim>    &x,
                    std::vector<unsigned int> &nodes,
                    std::vector<double>       &weights) const;
+    // The unnormalised weights of the nodes within distance r of x; returns
+    // sum m_j K_j.
+    double
+    gather_nodes(const Point<dim>          &x,
+                 double                     r,
+                 std::vector<unsigned int> &near,
+                 std::vector<double>       &weights) const;
+    void
+    sort_nodes_into_buckets();
 
     const CouplingParameters             prm;
     const continuum::TwoFluidParameters  fluid;
     const dem::DEMParameters             particles;
     const continuum::TwoFluidSolver<dim> &continuum;
     const double                         particle_volume, depth;
+    const KernelWidth                    width;
     double                               radius; // the kernel's [m]
     double                               smallest_cell_size = 0.;
+    double                               largest_cell       = 0.; // diagonal [m]
+    // One warning per run part when a kernel had to widen.
+    mutable bool widened = false;
 
     // Every unconstrained scalar node of the mesh (all ranks): position,
     // lumped volume, scalar dof and velocity dofs (gas, then medium).

@@ -33,6 +33,26 @@ namespace flotsam
                                      double                          h,
                                      const MeshAdaptationParameters &prm);
 
+  // By active cell index, the locally owned cells that hold a particle or
+  // come within margin of a particle's centre (of any rank's particles).
+  template <int dim>
+  std::vector<bool>
+  cells_near_particles(const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+                       const dem::DEMSolver<dim>                                    &dem,
+                       double                                                        margin);
+
+  // With 'refine around particles', before the run (not on a resume): the
+  // cells near the inserted particles refined to the maximum level, the
+  // fields carried (a refinement leaves a Q1 field unchanged), so that no
+  // particle's kernel starts on cells that later adaptations refine.
+  template <int dim>
+  void
+  refine_around_particles_before_run(
+    dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+    dem::DEMSolver<dim>                                    &dem,
+    continuum::TwoFluidSolver<dim>                         &continuum,
+    const MeshAdaptationParameters                         &prm);
+
   struct MeshChange
   {
     unsigned int refined   = 0; // cells split, over all ranks

@@ -34,6 +34,7 @@ namespace flotsam
     unsigned int interval      = 20; // steps
     double       time_interval = 0.; // s; > 0 replaces interval
     bool         refine_around_particles = false;
+    double       particle_margin         = 0.; // m
     // Partition weight of one particle, in cells.
     double particle_weight = 0.;
 
