@@ -39,7 +39,7 @@ namespace flotsam
     // cells merged into their parents; the changes are relative,
     // (after - before) / before; the drag in transit is the particles'
     // vertical impulse the continua have still to receive [N s per m of
-    // depth in 2D].
+    // depth in 2D]; the kernel radius is the coupling's on the new mesh [m].
     std::vector<std::string>
     adaptation_columns()
     {
@@ -47,7 +47,8 @@ namespace flotsam
               "cells_coarsened", "medium_mass_change",
               "particle_volume_change", "particles_before", "particles",
               "gas_drag_in_transit_before", "gas_drag_in_transit",
-              "medium_drag_in_transit_before", "medium_drag_in_transit"};
+              "medium_drag_in_transit_before", "medium_drag_in_transit",
+              "kernel_radius"};
     }
 
     // The signal that asked the run to stop (SIGTERM, SIGINT), 0 if none:
@@ -235,7 +236,11 @@ namespace flotsam
                              "kernel radius " :
                              "");
         if (coupling)
-          pcout << 1e3 * coupling->kernel_radius() << " mm)";
+          {
+            std::ostringstream radius;
+            radius << std::setprecision(4) << 1e3 * coupling->kernel_radius();
+            pcout << radius.str() << " mm)";
+          }
         pcout << std::endl;
         if (!f.granular_temperature->transported() || !jj)
           pcout << "flotsam: note: the reference cases use the granular energy PDE and "
@@ -404,8 +409,11 @@ namespace flotsam
                         {"time", "dt", "nonlinear_iterations", "linear_iterations",
                          "rejected_attempts", "clipped_mass_fraction"},
                         step_log_bytes);
+      // Before format 5 the record had no kernel radius: it starts anew.
       if (prm.adaptation.enabled)
-        adaptation_log = open("adaptation.csv", adaptation_columns(), adaptation_bytes);
+        adaptation_log =
+          open("adaptation.csv", adaptation_columns(),
+               prm.control.resume && loaded_checkpoint_format < 5 ? 0 : adaptation_bytes);
       if (prm.control.resume)
         snapshots->discard_snapshots_after_checkpoint();
     });

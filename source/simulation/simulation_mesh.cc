@@ -73,7 +73,8 @@ namespace flotsam
          {"gas_drag_in_transit_before", transit_before[0]},
          {"gas_drag_in_transit", transit[0]},
          {"medium_drag_in_transit_before", transit_before[1]},
-         {"medium_drag_in_transit", transit[1]}});
+         {"medium_drag_in_transit", transit[1]},
+         {"kernel_radius", coupling ? coupling->kernel_radius() : 0.}});
     });
   }
 
