@@ -16,10 +16,11 @@ namespace flotsam::coupling
     prm.declare_entry("kernel radius", "2.5", Patterns::Double(0.5),
                       "Support radius of the kernel that spreads a particle's "
                       "volume and drag onto the mesh nodes, in particle "
-                      "diameters, but at least the largest diagonal of the "
-                      "cells that hold particles (a narrower kernel could miss "
-                      "every node; doc/theory/coupling.md, \"The kernel's "
-                      "width\"); it is "
+                      "diameters, but at least the largest cell diagonal of "
+                      "the mesh, or, with adaptive refinement/refine around "
+                      "particles, of the cells that hold particles (a narrower "
+                      "kernel could miss every node; doc/theory/coupling.md, "
+                      "\"The kernel's width\"); it is "
                       "normalised on the mesh, so the deposited volume and "
                       "momentum are exact for any radius [-].");
     prm.declare_entry("restitution coefficient", "0.9", Patterns::Double(0., 1.),

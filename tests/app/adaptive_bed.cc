@@ -29,7 +29,7 @@ int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  test::run_application(test::adaptive_column + R"(
+  test::run_application(test::adaptive_column + test::small_particles + R"(
     subsection simulation
       set end time             = 0.3
       set output directory     = adaptive-bed
@@ -39,14 +39,6 @@ main(int argc, char **argv)
       set diagnostics interval = 0.01
       set progress interval    = 0
       set timer summary        = false
-    end
-    subsection particles
-      set diameter           = 3e-3
-      set densities          = 1400, 3500
-      set number per density = 10
-    end
-    subsection coupling
-      set enabled = true
     end
     subsection adaptive refinement
       set particle weight = 2

@@ -25,7 +25,7 @@ namespace
   std::string
   run(const std::string &directory, const bool around_particles)
   {
-    return test::run_application(test::adaptive_column + R"(
+    return test::run_application(test::adaptive_column + test::small_particles + R"(
       subsection simulation
         set end time             = 0.05
         set output directory     = )" + directory + R"(
@@ -34,14 +34,6 @@ namespace
         set diagnostics interval = 0.01
         set progress interval    = 0
         set timer summary        = false
-      end
-      subsection particles
-        set diameter           = 3e-3
-        set densities          = 1400, 3500
-        set number per density = 10
-      end
-      subsection coupling
-        set enabled = true
       end
       subsection adaptive refinement
         set refine around particles = )" +

@@ -43,6 +43,20 @@ namespace test
     end
   )";
 
+  // The particles dropped onto adaptive_column: 10 each of 3 mm, 1400 and
+  // 3500 kg/m^3, coupled (on several ranks the DEM contact range must fit
+  // in the 5 mm cells).
+  inline const std::string small_particles = R"(
+    subsection particles
+      set diameter           = 3e-3
+      set densities          = 1400, 3500
+      set number per density = 10
+    end
+    subsection coupling
+      set enabled = true
+    end
+  )";
+
   // Runs flotsam on the input text (later entries override earlier ones)
   // and returns what it printed, which is kept off the test's output.
   inline std::string

@@ -49,6 +49,16 @@ namespace flotsam::coupling
     double presence = 1.;
   };
 
+  // The cells whose largest diagonal is the kernel's least radius
+  // (doc/theory/coupling.md, "The kernel's width"): every cell of the mesh,
+  // or those holding particles, which only an adaptive mesh that keeps the
+  // particles on its finest cells keeps from jumping between levels.
+  enum class KernelWidth
+  {
+    coarsest_cell,
+    cells_with_particles
+  };
+
   // The bridge between the DEM and the continua (doc/architecture.md): the
   // fields at each particle (evaluated from the nodal values of its cell,
   // cached until it leaves the cell or the continuum advances) give the DEM
@@ -63,16 +73,6 @@ namespace flotsam::coupling
   // exactly, next to walls and across MPI ranks as well (each particle is
   // deposited by the rank that owns it, onto nodes of any rank). Cells must
   // be axis-aligned boxes (the bed mesh and its refinements are).
-  // The cells whose largest diagonal is the kernel's least radius
-  // (doc/theory/coupling.md, "The kernel's width"): every cell of the mesh,
-  // or those holding particles, which only an adaptive mesh that keeps the
-  // particles on its finest cells keeps from jumping between levels.
-  enum class KernelWidth
-  {
-    coarsest_cell,
-    cells_with_particles
-  };
-
   template <int dim>
   class ParticleFluidCoupling : public dem::FluidForceModel<dim>
   {
