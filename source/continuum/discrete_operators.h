@@ -106,13 +106,13 @@ namespace flotsam::continuum::internal
     std::vector<double>                 values;
   };
 
-  template <typename MatrixType = dealii::TrilinosWrappers::SparseMatrix>
+  template <typename MatrixType, typename PreconditionerType>
   inline unsigned int
-  solve_gmres(const MatrixType                                 &matrix,
-              dealii::TrilinosWrappers::MPI::Vector            &x,
-              const dealii::TrilinosWrappers::MPI::Vector      &b,
-              const dealii::TrilinosWrappers::PreconditionBase &preconditioner,
-              const double                                      tolerance)
+  solve_gmres(const MatrixType                            &matrix,
+              dealii::TrilinosWrappers::MPI::Vector       &x,
+              const dealii::TrilinosWrappers::MPI::Vector &b,
+              const PreconditionerType                    &preconditioner,
+              const double                                 tolerance)
   {
     using Vector = dealii::TrilinosWrappers::MPI::Vector;
     // A diverging outer iteration shows up here first; it is a rejected

@@ -194,7 +194,7 @@ namespace flotsam::continuum
     matrix_t.compress(VectorOperation::add);
     rhs.compress(VectorOperation::insert);
 
-    TrilinosWrappers::PreconditionILU ilu;
+    linear_algebra::IncompleteLU ilu;
     ilu.initialize(matrix_t);
     Vector solution(layout_s->owned_vector());
     assign(solution, theta);

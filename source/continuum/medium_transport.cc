@@ -195,7 +195,7 @@ namespace flotsam::continuum
       newton_matrix.add_compaction(rhs, eps_now);
     }
 
-    TrilinosWrappers::PreconditionILU ilu;
+    linear_algebra::IncompleteLU ilu;
     ilu.initialize(matrix_e_preconditioner);
     Vector solution(layout_s->owned_vector());
     assign(solution, eps_m);

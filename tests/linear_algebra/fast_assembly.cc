@@ -43,22 +43,12 @@ namespace
   void
   run(MPI_Comm comm)
   {
-    parallel::distributed::Triangulation<dim> tria(comm);
-    test::make_mesh_with_hanging_nodes(tria);
-
-    FE_Q<dim>       fe(1);
-    DoFHandler<dim> dof(tria);
-    dof.distribute_dofs(fe);
-    const IndexSet owned = dof.locally_owned_dofs();
-    IndexSet       relevant;
-    DoFTools::extract_locally_relevant_dofs(dof, relevant);
-    AffineConstraints<double> constraints(relevant);
-    DoFTools::make_hanging_node_constraints(dof, constraints);
-    constraints.close();
-
-    DynamicSparsityPattern dsp(relevant);
-    DoFTools::make_sparsity_pattern(dof, dsp, constraints, false);
-    SparsityTools::distribute_sparsity_pattern(dsp, owned, comm, relevant);
+    test::HangingNodeQ1<dim> q1(comm);
+    const auto              &fe          = q1.fe;
+    const auto              &dof         = q1.dof;
+    const auto              &owned       = q1.owned;
+    const auto              &constraints = q1.constraints;
+    const auto              &dsp         = q1.pattern;
     TrilinosWrappers::SparseMatrix fast, reference;
     fast.reinit(owned, owned, dsp, comm);
     reference.reinit(owned, owned, dsp, comm);

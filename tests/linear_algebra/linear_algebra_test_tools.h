@@ -7,7 +7,16 @@
 
 #include <deal.II/distributed/tria.h>
 
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/fe/fe_q.h>
+
 #include <deal.II/grid/grid_generator.h>
+
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
 
 #include <iostream>
 #include <string>
@@ -46,6 +55,36 @@ namespace test
         cell->set_refine_flag();
     tria.execute_coarsening_and_refinement();
   }
+
+  // Q1 on that mesh: the dofs, their hanging-node constraints and the
+  // distributed sparsity pattern a Trilinos matrix is made from.
+  template <int dim>
+  struct HangingNodeQ1
+  {
+    explicit HangingNodeQ1(MPI_Comm comm)
+      : tria(comm)
+      , fe(1)
+      , dof(tria)
+    {
+      make_mesh_with_hanging_nodes(tria);
+      dof.distribute_dofs(fe);
+      owned = dof.locally_owned_dofs();
+      dealii::DoFTools::extract_locally_relevant_dofs(dof, relevant);
+      constraints.reinit(relevant);
+      dealii::DoFTools::make_hanging_node_constraints(dof, constraints);
+      constraints.close();
+      pattern.reinit(relevant.size(), relevant.size(), relevant);
+      dealii::DoFTools::make_sparsity_pattern(dof, pattern, constraints, false);
+      dealii::SparsityTools::distribute_sparsity_pattern(pattern, owned, comm, relevant);
+    }
+
+    dealii::parallel::distributed::Triangulation<dim> tria;
+    dealii::FE_Q<dim>                                 fe;
+    dealii::DoFHandler<dim>                           dof;
+    dealii::IndexSet                                  owned, relevant;
+    dealii::AffineConstraints<double>                 constraints;
+    dealii::DynamicSparsityPattern                    pattern;
+  };
 } // namespace test
 
 #endif

@@ -24,6 +24,7 @@
 #include <flotsam/continuum/two_fluid_parameters.h>
 #include <flotsam/core/bed_geometry.h>
 #include <flotsam/linear_algebra/cell_matrix_scatter.h>
+#include <flotsam/linear_algebra/incomplete_lu.h>
 #include <flotsam/linear_algebra/vector_layout.h>
 
 #include <array>
@@ -516,7 +517,7 @@ namespace flotsam::continuum
     dealii::TrilinosWrappers::SparseMatrix matrix_e_preconditioner;
     linear_algebra::CellMatrixScatter      scatter_e_preconditioner;
     std::vector<dealii::TrilinosWrappers::SparseMatrix> scalar_gradient;
-    dealii::TrilinosWrappers::PreconditionILU momentum_preconditioner;
+    linear_algebra::IncompleteLU              momentum_preconditioner;
     dealii::TrilinosWrappers::PreconditionAMG pressure_preconditioner;
     Vector                                    momentum_rhs_fixed; // owned
     // The diagonal of the step's momentum matrix as assembled (the
