@@ -37,6 +37,17 @@ namespace flotsam::coupling
                       "Largest distance a particle moves in one continuum step, "
                       "as a fraction of the smallest cell: the fields are frozen "
                       "over the DEM sub-cycle [-].");
+    prm.declare_entry("medium reaction kernel", "volume",
+                      Patterns::Selection("volume|medium fraction"),
+                      "How the medium's share of a particle's drag (its implicit "
+                      "coefficient and its reaction) is spread onto the mesh nodes. "
+                      "volume: with the kernel of the particle's volume. medium "
+                      "fraction: with that kernel weighted by each node's eps_m and "
+                      "normalised again, so that the total is the same and nodes "
+                      "without medium receive none; with 'volume' the medium at such "
+                      "nodes, which has no inertia, is not damped and can run away "
+                      "where particles land on the bed (doc/theory/coupling.md, "
+                      "\"Where there is almost no medium\") [-].");
     prm.leave_subsection();
   }
 
@@ -51,6 +62,9 @@ namespace flotsam::coupling
     medium_particle.hindrance_coefficient =
       prm.get_double("segregation slope coefficient");
     particle_courant = prm.get_double("particle courant number");
+    medium_reaction_kernel = prm.get("medium reaction kernel") == "medium fraction" ?
+                               MediumReactionKernel::medium_fraction :
+                               MediumReactionKernel::volume;
     prm.leave_subsection();
   }
 } // namespace flotsam::coupling

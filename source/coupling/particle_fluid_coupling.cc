@@ -594,23 +594,40 @@ namespace flotsam::coupling
             s_eps.push_back(weights[k] / depth * particle_volume);
           }
       }
+    // Every rank holds the whole eps_m: a kernel reaches other ranks' nodes.
+    const bool by_medium =
+      prm.medium_reaction_kernel == CouplingParameters::MediumReactionKernel::medium_fraction;
+    const dealii::Vector<double> eps_m = by_medium ?
+                                           dealii::Vector<double>(continuum.medium_fraction()) :
+                                           dealii::Vector<double>();
     for (const auto &a : averages)
       {
         kernel_weights(a.position, near, weights);
+        // The medium's share where the medium is: int eps_m K over the
+        // kernel; 0 where no node of it holds medium (then by volume).
+        double medium_in_kernel = 0.;
+        if (by_medium)
+          for (unsigned int k = 0; k < near.size(); ++k)
+            medium_in_kernel +=
+              weights[k] * nodes[near[k]].volume * eps_m(nodes[near[k]].scalar_dof);
         for (unsigned int k = 0; k < near.size(); ++k)
           {
             const Node  &n = nodes[near[k]];
             const double K = weights[k] / depth;
+            const double K_medium =
+              medium_in_kernel > 0. ?
+                weights[k] * eps_m(n.scalar_dof) / medium_in_kernel / depth :
+                K;
             c_index.push_back(n.scalar_dof);
             s_cg.push_back(K * a.coefficient_gas);
-            s_cm.push_back(K * a.coefficient_medium);
+            s_cm.push_back(K_medium * a.coefficient_medium);
             for (unsigned int d = 0; d < dim; ++d)
               {
                 // The particles' reaction on the gas and the medium.
                 v_index.push_back(n.velocity_dofs[d]);
                 v_impulse.push_back(-K * a.gas_impulse[d]);
                 v_index.push_back(n.velocity_dofs[dim + d]);
-                v_impulse.push_back(-K * a.medium_impulse[d]);
+                v_impulse.push_back(-K_medium * a.medium_impulse[d]);
               }
           }
       }

@@ -19,6 +19,17 @@ namespace flotsam::coupling
     // A particle moves at most this fraction of the smallest cell per
     // continuum step [-].
     double particle_courant = 0.25;
+    // How the medium's share of a particle's drag (its coefficient and
+    // reaction) is spread onto the nodes: by the kernel alone, or by the
+    // kernel weighted by the nodes' eps_m, so that nodes without medium
+    // receive none (doc/theory/coupling.md, "Where there is almost no
+    // medium").
+    enum class MediumReactionKernel
+    {
+      volume,
+      medium_fraction
+    };
+    MediumReactionKernel medium_reaction_kernel = MediumReactionKernel::volume;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
