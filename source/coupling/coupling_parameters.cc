@@ -37,17 +37,19 @@ namespace flotsam::coupling
                       "Largest distance a particle moves in one continuum step, "
                       "as a fraction of the smallest cell: the fields are frozen "
                       "over the DEM sub-cycle [-].");
-    prm.declare_entry("medium reaction kernel", "volume",
+    prm.declare_entry("medium reaction kernel", "medium fraction",
                       Patterns::Selection("volume|medium fraction"),
                       "How the medium's share of a particle's drag (its implicit "
                       "coefficient and its reaction) is spread onto the mesh nodes. "
-                      "volume: with the kernel of the particle's volume. medium "
-                      "fraction: with that kernel weighted by each node's eps_m and "
-                      "normalised again, so that the total is the same and nodes "
-                      "without medium receive none; with 'volume' the medium at such "
-                      "nodes, which has no inertia, is not damped and can run away "
-                      "where particles land on the bed (doc/theory/coupling.md, "
-                      "\"Where there is almost no medium\") [-].");
+                      "medium fraction: with the kernel of the particle's volume "
+                      "weighted by each node's eps_m and normalised again, so that "
+                      "the total is the same and nodes without medium receive none. "
+                      "volume: with the kernel of the particle's volume (the only "
+                      "kernel before 2026-12-24); the trace of medium at nodes among "
+                      "the particles, which has no inertia, is then not damped and "
+                      "can run away where particles land on the bed "
+                      "(doc/theory/coupling.md, \"Where there is almost no "
+                      "medium\") [-].");
     prm.leave_subsection();
   }
 

@@ -29,7 +29,7 @@ namespace flotsam::coupling
       volume,
       medium_fraction
     };
-    MediumReactionKernel medium_reaction_kernel = MediumReactionKernel::volume;
+    MediumReactionKernel medium_reaction_kernel = MediumReactionKernel::medium_fraction;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
