@@ -73,6 +73,7 @@ namespace flotsam::coupling
     const auto &tria  = dof_s.get_triangulation();
     const MPI_Comm comm = tria.get_communicator();
     grid_cache = std::make_unique<GridTools::Cache<dim, dim>>(tria);
+    ids_of_entries.clear();
     for (auto &r : records)
       r.second.cache.valid = false;
 
@@ -347,6 +348,7 @@ namespace flotsam::coupling
     // nodal gradient, and the forces of all particles, since a particle
     // may change rank within the sub-cycle.
     const dealii::Vector<double> grad_p(continuum.nodal_pressure_gradient());
+    ids_of_entries.clear();
     pressure_force.clear();
     std::vector<double> mine;
     for (unsigned int i = 0; i < dem.n_local(); ++i)
@@ -397,11 +399,15 @@ namespace flotsam::coupling
   {
     const double d_p = particles.diameter, V = particle_volume;
     const double eps_g_star = fluid.packed_void_fraction();
-    drag_of_local_particle.assign(forces.coefficient.size(), Drag());
+    const unsigned int n_local = forces.coefficient.size();
+    drag_of_local_particle.assign(n_local, Drag());
     // The state holds the ghost particles after the local ones.
-    for (unsigned int i = 0; i < forces.coefficient.size(); ++i)
+    if (ids_of_entries.size() != n_local ||
+        !std::equal(ids_of_entries.begin(), ids_of_entries.end(), state.id.begin()))
+      look_up_entries(state.id, n_local);
+    for (unsigned int i = 0; i < n_local; ++i)
       {
-        Record     &r = records[state.id[i]];
+        Record     &r = *entries[i].record;
         const auto &x = state.position[i];
         const auto &v = state.velocity[i];
         if (!fields_at(x, r.cache))
@@ -415,11 +421,10 @@ namespace flotsam::coupling
           f.eps_g, f.eps_m, f.eps_p, (f.u_m - v).norm(), fluid.medium.diameter,
           fluid.medium.density, d_p, rho_p,
           closures::frictional_pressure(f.eps_g, eps_g_star), prm.medium_particle);
-        const auto known = pressure_force.find(state.id[i]);
-        AssertThrow(known != pressure_force.end(),
+        AssertThrow(entries[i].pressure != nullptr,
                     ExcMessage("a particle without a pressure force: it was not "
                                "present when the sub-cycle began"));
-        const Tensor<1, dim> pressure = known->second;
+        const Tensor<1, dim> pressure = *entries[i].pressure;
         forces.explicit_part[i] = pressure;
         forces.coefficient[i]   = V * (D_g + D_m);
         if (D_g + D_m > 0.)
@@ -433,6 +438,21 @@ namespace flotsam::coupling
         s.coefficient_gas += V * D_g;
         s.coefficient_medium += V * D_m;
         drag_of_local_particle[i] = {&s, V * D_g, V * D_m, f.u_g, f.u_m, pressure};
+      }
+  }
+
+  template <int dim>
+  void
+  ParticleFluidCoupling<dim>::look_up_entries(const std::vector<unsigned long long> &ids,
+                                              const unsigned int                     n)
+  {
+    ids_of_entries.assign(ids.begin(), ids.begin() + n);
+    entries.resize(n);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        const auto known = pressure_force.find(ids[i]);
+        entries[i]       = {&records[ids[i]],
+                            known == pressure_force.end() ? nullptr : &known->second};
       }
   }
 
@@ -460,6 +480,7 @@ namespace flotsam::coupling
   ParticleFluidCoupling<dim>::end_sub_cycle(const double span)
   {
     span_of_last_cycle = span;
+    ids_of_entries.clear();
     averages.clear();
     forces_of_last_cycle.clear();
     // In the order of the ids, not of the hash table: the deposit sums the

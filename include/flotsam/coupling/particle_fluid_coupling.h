@@ -329,6 +329,20 @@ namespace flotsam::coupling
     bucket_of(const std::array<int, dim> &b) const;
 
     std::unordered_map<unsigned long long, Record> records;
+    // What evaluate() looked up for local particle i, for the next calls:
+    // its record and its pressure force. Valid while the local particles
+    // keep their ids and order and neither table changes: every DEM
+    // sub-step asks for the same particles (doc/performance.md, "The fluid
+    // forces' per-particle lookups kept across sub-steps").
+    struct Entry
+    {
+      Record               *record;
+      const Tensor<1, dim> *pressure;
+    };
+    std::vector<unsigned long long> ids_of_entries;
+    std::vector<Entry>              entries;
+    void
+    look_up_entries(const std::vector<unsigned long long> &ids, unsigned int n);
     // The last sub-cycle, per particle sampled on this rank: a particle
     // that changed rank in the middle is deposited by both, each with what
     // it received there and its share of the time (else its drag
