@@ -8,3 +8,8 @@ add_test(NAME diagnostics/bubble_statistics
 # with known answers (its --self-test).
 add_test(NAME diagnostics/amr_study_statistics
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/amr-study --self-test)
+# The within-run slope of the forces against height and the forces carried
+# to a common height (scripts/forces-at-height) on synthetic runs with a
+# known slope and a known offset (its --self-test).
+add_test(NAME diagnostics/forces_at_height
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/forces-at-height --self-test)
