@@ -313,6 +313,7 @@ namespace flotsam::dem
   {
     ghost_send_list.clear();
     ghost_cell.clear();
+    ghost_receive_counts.clear();
     if (n_ranks == 1)
       return;
     const unsigned int     me = tria.locally_owned_subdomain();
@@ -345,6 +346,10 @@ namespace flotsam::dem
     const auto received = Utilities::MPI::some_to_some(tria.get_communicator(), send);
     constexpr unsigned int stride = 1 + 4 + 2 + 2 * dim + nr;
     for (const auto &[rank, buffer] : received)
+      ghost_receive_counts.emplace_back(rank, buffer.size() / stride);
+    ghost_send_buffers.resize(ghost_send_list.size());
+    ghost_receive_buffers.resize(ghost_receive_counts.size());
+    for (const auto &[rank, buffer] : received)
       for (unsigned int k = 0; k + stride <= buffer.size(); k += stride)
         {
           const double *b = &buffer[k];
@@ -366,25 +371,50 @@ namespace flotsam::dem
         }
   }
 
-  // Same senders, receivers and order as the last exchange_ghosts().
+  // Same senders, receivers and order as the last exchange_ghosts(), so
+  // each side knows whom it talks to and how much: plain point-to-point
+  // messages, without some_to_some()'s discovery of the pattern, its
+  // barrier and its serialisation, which cost a few microseconds a step on
+  // every rank (doc/performance.md, "Ghost refresh without discovery").
   template <int dim>
   void
   DEMSolver<dim>::update_ghosts()
   {
     if (n_ranks == 1)
       return;
-    constexpr unsigned int nr = RotationVector<dim>::dimension;
-    std::map<unsigned int, std::vector<double>> send;
+    constexpr unsigned int nr       = RotationVector<dim>::dimension;
+    constexpr unsigned int per_ghost = 2 * dim + nr;
+    const MPI_Comm         comm     = tria.get_communicator();
+    // Any tag will do: every message of the refresh is received before it
+    // returns, and no other traffic of this communicator is in flight.
+    constexpr int tag = 4711;
+    std::vector<MPI_Request> requests;
+    requests.reserve(ghost_receive_counts.size() + ghost_send_list.size());
+    for (unsigned int r = 0; r < ghost_receive_counts.size(); ++r)
+      {
+        auto &buffer = ghost_receive_buffers[r];
+        buffer.resize(ghost_receive_counts[r].second * per_ghost);
+        requests.emplace_back();
+        const int ierr = MPI_Irecv(buffer.data(), buffer.size(), MPI_DOUBLE,
+                                   ghost_receive_counts[r].first, tag, comm, &requests.back());
+        AssertThrowMPI(ierr);
+      }
+    unsigned int s = 0;
     for (const auto &[rank, particles] : ghost_send_list)
       {
-        auto &buffer = send[rank];
-        buffer.reserve(particles.size() * (2 * dim + nr));
+        auto &buffer = ghost_send_buffers[s++];
+        buffer.clear();
         for (const unsigned int i : particles)
           pack_motion<dim>(x[i], v[i], omega[i], buffer);
+        requests.emplace_back();
+        const int ierr =
+          MPI_Isend(buffer.data(), buffer.size(), MPI_DOUBLE, rank, tag, comm, &requests.back());
+        AssertThrowMPI(ierr);
       }
-    const auto   received = Utilities::MPI::some_to_some(tria.get_communicator(), send);
-    unsigned int g        = n_local_particles;
-    for (const auto &[rank, buffer] : received)
+    const int ierr = MPI_Waitall(requests.size(), requests.data(), MPI_STATUSES_IGNORE);
+    AssertThrowMPI(ierr);
+    unsigned int g = n_local_particles;
+    for (const auto &buffer : ghost_receive_buffers)
       for (const double *b = buffer.data(); b < buffer.data() + buffer.size(); ++g)
         b = unpack_motion<dim>(b, x[g], v[g], omega[g]);
   }

@@ -356,6 +356,11 @@ namespace flotsam::dem
     // exchanged at each rebuild and refreshed every step in the same order.
     std::map<unsigned int, std::vector<unsigned int>> ghost_send_list;
     std::vector<unsigned int>                         ghost_cell;
+    // The ranks that send us ghosts and how many each, in rank order (the
+    // order of the ghosts in the arrays), and the buffers of the refresh,
+    // kept so that a step allocates nothing.
+    std::vector<std::pair<unsigned int, unsigned int>> ghost_receive_counts;
+    std::vector<std::vector<double>>                   ghost_send_buffers, ghost_receive_buffers;
   };
 } // namespace flotsam::dem
 
