@@ -12,9 +12,6 @@
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_precondition.h>
 
-#include <Epetra_CrsMatrix.h>
-#include <Epetra_Vector.h>
-
 #include <flotsam/closures/kinetic_theory.h>
 #include <flotsam/continuum/two_fluid_solver.h>
 
@@ -143,26 +140,16 @@ namespace flotsam::continuum
     // positive entry and break the M-matrix property.
     // (Constrained rows get a positive diagonal too; their value is
     // overwritten by the constraint afterwards.)
-    Epetra_Vector diagonal(matrix_e.trilinos_matrix().RowMap());
-    matrix_e.trilinos_matrix().ExtractDiagonalCopy(diagonal);
     unsigned int k = 0;
     for (const auto i : owned_s)
       {
         const double m_i = lumped_volume(i) / dt;
-        diagonal[k++] += m_i;
+        diagonal_e[k] += m_i;
+        diagonal_e_preconditioner[k] += m_i;
+        ++k;
         if (!constraints_s.is_constrained(i))
           rhs(i) += m_i * eps_m_old(i);
       }
-    // deal.II 9.4 gives only const access to the Epetra matrix; adding
-    // entry by entry through SparseMatrix::add searched the map each time.
-    const_cast<Epetra_CrsMatrix &>(matrix_e.trilinos_matrix())
-      .ReplaceDiagonalValues(diagonal);
-    matrix_e_preconditioner.trilinos_matrix().ExtractDiagonalCopy(diagonal);
-    k = 0;
-    for (const auto i : owned_s)
-      diagonal[k++] += lumped_volume(i) / dt;
-    const_cast<Epetra_CrsMatrix &>(matrix_e_preconditioner.trilinos_matrix())
-      .ReplaceDiagonalValues(diagonal);
     rhs.compress(VectorOperation::add);
 
     // Compaction stiffness dP*/d eps per node and mobility eps_m/(a_mm m)

@@ -221,6 +221,9 @@ namespace flotsam::continuum
     scatter_e.initialize(matrix_e, dof_scalar, constraints_s);
     reinit_matrix(matrix_e_preconditioner, dof_scalar, constraints_s, owned_s, relevant_s, comm);
     scatter_e_preconditioner.initialize(matrix_e_preconditioner, dof_scalar, constraints_s);
+    diagonal_v.initialize(matrix_v);
+    diagonal_e.initialize(matrix_e);
+    diagonal_e_preconditioner.initialize(matrix_e_preconditioner);
     scalar_gradient.resize(dim);
     for (auto &g : scalar_gradient)
       reinit_matrix(g, dof_scalar, constraints_s, owned_s, relevant_s, comm);

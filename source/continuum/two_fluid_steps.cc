@@ -428,11 +428,10 @@ namespace flotsam::continuum
         }
     defect_sum.add_to(defect, constraints_s);
 
-    // deal.II 9.4 gives only const access to the Epetra matrix; replacing
-    // the diagonal keeps its pattern and the wrapper's state valid.
-    auto &matrix = const_cast<Epetra_CrsMatrix &>(matrix_v.trilinos_matrix());
-    Epetra_Vector  diagonal(*momentum_diagonal);
-    const auto    &rows = matrix.RowMap();
+    // From the diagonal the assembly left (each outer iteration anew).
+    for (unsigned int r = 0; r < diagonal_v.size(); ++r)
+      diagonal_v[r] = (*momentum_diagonal)[r];
+    const auto &rows = matrix_v.trilinos_matrix().RowMap();
     for (const auto i : owned_s)
       if (!constraints_s.is_constrained(i))
         {
@@ -444,14 +443,13 @@ namespace flotsam::continuum
               if (constraints_v.is_constrained(dof))
                 continue;
               if (delta > 0.)
-                diagonal[rows.LID(static_cast<TrilinosWrappers::types::int_type>(dof))] +=
+                diagonal_v[rows.LID(static_cast<TrilinosWrappers::types::int_type>(dof))] +=
                   delta;
               else
                 rhs_sum[node_velocity_lids[k][dim + a]] -=
                   delta * u_l[node_velocity_lids[k][dim + a]];
             }
         }
-    matrix.ReplaceDiagonalValues(diagonal);
   }
 
   // Right side of the momentum predictor: the fixed part plus the pressure,

@@ -5,6 +5,7 @@
 // elsewhere, must equal the matrix summed with distribute_local_to_global
 // alone to the last bit (the same additions in the same order), right side
 // included, on one rank and on two; most cells, but not all, qualify.
+// DiagonalEntries then adds to the diagonal and nothing else.
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -28,6 +29,7 @@
 #include "linear_algebra_test_tools.h"
 
 #include <flotsam/linear_algebra/cell_matrix_scatter.h>
+#include <flotsam/linear_algebra/diagonal_entries.h>
 
 #include <cmath>
 #include <string>
@@ -136,6 +138,26 @@ namespace
         check(max_difference == 0. && Utilities::MPI::max(max_entry, comm) > 0.,
               "matrix and right side equal to the last bit (assembly " + std::to_string(pass + 1) + ")", comm);
       }
+
+    // Adding to the diagonal through DiagonalEntries: the diagonal moves by
+    // exactly what was added, every other entry stays as it was.
+    flotsam::linear_algebra::DiagonalEntries diagonal;
+    diagonal.initialize(fast);
+    unsigned int k = 0;
+    for (const auto row : owned)
+      diagonal[k++] += 1. + 0.001 * row;
+    bool diagonal_moved = k == diagonal.size(), others_kept = true;
+    for (const auto row : owned)
+      {
+        auto r = reference.begin(row);
+        for (auto f = fast.begin(row); f != fast.end(row); ++f, ++r)
+          if (f->column() == row)
+            diagonal_moved = diagonal_moved && f->value() == r->value() + (1. + 0.001 * row);
+          else
+            others_kept = others_kept && f->value() == r->value();
+      }
+    check(Utilities::MPI::min(diagonal_moved && others_kept ? 1 : 0, comm) == 1,
+          "DiagonalEntries adds to the diagonal only, to the last bit", comm);
   }
 } // namespace
 

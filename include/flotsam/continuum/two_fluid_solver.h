@@ -24,6 +24,7 @@
 #include <flotsam/continuum/two_fluid_parameters.h>
 #include <flotsam/core/bed_geometry.h>
 #include <flotsam/linear_algebra/cell_matrix_scatter.h>
+#include <flotsam/linear_algebra/diagonal_entries.h>
 #include <flotsam/linear_algebra/incomplete_lu.h>
 #include <flotsam/linear_algebra/vector_layout.h>
 
@@ -510,6 +511,8 @@ namespace flotsam::continuum
 
     dealii::TrilinosWrappers::SparseMatrix matrix_v, matrix_p, matrix_e, matrix_t;
     linear_algebra::CellMatrixScatter scatter_v, scatter_p, scatter_e, scatter_t;
+    // Where the lumped masses and the medium-continuity defect go in.
+    linear_algebra::DiagonalEntries diagonal_v, diagonal_e, diagonal_e_preconditioner;
     // The eps_m solve: matrix_e is transport and mass; its preconditioner
     // adds a compact approximation of the compaction operator, which itself
     // is applied through the gradient matrices int phi_i d_a phi_j of the
