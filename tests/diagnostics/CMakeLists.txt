@@ -13,3 +13,8 @@ add_test(NAME diagnostics/amr_study_statistics
 # known slope and a known offset (its --self-test).
 add_test(NAME diagnostics/forces_at_height
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/forces-at-height --self-test)
+# The particles on the distributor of scripts/distributor-particles on a
+# synthetic run: counts per class, and who stayed and who left (its
+# --self-test).
+add_test(NAME diagnostics/distributor_particles
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/distributor-particles --self-test)
