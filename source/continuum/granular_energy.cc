@@ -64,7 +64,7 @@ namespace flotsam::continuum
                  *u_l = local_values(u);
     // Johnson-Jackson walls: slip heating is a source, the inelastic wall
     // collisions a sink proportional to Theta^{3/2}, taken implicitly.
-    const bool johnson_jackson = prm.wall_model == MediumWallModel::johnson_jackson;
+    const bool johnson_jackson = prm.any_johnson_jackson();
     const QGauss<dim - 1> face_quad(2);
     FEFaceValues<dim>     ffv(mapping, fe_scalar, face_quad,
                           update_values | update_normal_vectors | update_JxW_values);
@@ -143,7 +143,9 @@ namespace flotsam::continuum
           if (johnson_jackson && cell->at_boundary())
             for (const unsigned int f : cell->face_indices())
               if (cell->face(f)->at_boundary() &&
-                  cell->face(f)->boundary_id() == boundary_id::wall)
+                  cell->face(f)->boundary_id() != boundary_id::outlet &&
+                  prm.medium_condition(cell->face(f)->boundary_id()) ==
+                    MediumWallModel::johnson_jackson)
                 {
                   ffv.reinit(cell, f);
                   ffv.get_function_values(eps_m, e_face);

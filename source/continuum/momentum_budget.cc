@@ -113,7 +113,8 @@ namespace flotsam::continuum
         }
 
     // Johnson-Jackson shear, lumped onto the wall nodes with c_w of t^n
-    // (add_johnson_jackson_friction).
+    // (add_johnson_jackson_friction). On the distributor it acts along the
+    // plate only, so it has no share in this vertical budget.
     if (prm.wall_model == MediumWallModel::johnson_jackson)
       {
         const QGauss<dim - 1> face_quad(2);

@@ -67,7 +67,18 @@ namespace flotsam::continuum
                       "(doc/theory/model.md 3.3; "
                       "with the algebraic or constant Theta only the slip "
                       "acts); free slip and no slip are adiabatic for Theta. "
-                      "The medium has no slip on the distributor [-].");
+                      "The distributor has its own condition [-].");
+    prm.declare_entry("distributor model", "no slip",
+                      Patterns::Selection("no slip|free slip|johnson jackson"),
+                      "Medium velocity condition on the distributor (the "
+                      "bottom, where the gas enters and the medium does not): "
+                      "no slip holds both components at zero; free slip and "
+                      "johnson jackson hold only the vertical one, johnson "
+                      "jackson with the side walls' friction and granular "
+                      "energy flux (doc/theory/model.md 3.3). No slip leaves "
+                      "the medium still along the plate, so a particle lying "
+                      "there feels no drag from the circulation above "
+                      "(doc/validation.md, the distributor) [-].");
     prm.declare_entry("specularity coefficient", "0.05", Patterns::Double(0., 1.),
                       "Johnson-Jackson specularity phi': the fraction of "
                       "wall collisions that transfer tangential momentum "
@@ -154,10 +165,13 @@ namespace flotsam::continuum
     drag_switch = prm.get("drag model") == "gidaspow" ?
                     closures::DragSwitch::sharp :
                     closures::DragSwitch::arctan_blend;
-    const std::string wall = prm.get("wall model");
-    wall_model       = wall == "free slip" ? MediumWallModel::free_slip :
-                       wall == "no slip"   ? MediumWallModel::no_slip :
-                                             MediumWallModel::johnson_jackson;
+    const auto wall_model_of = [](const std::string &name) {
+      return name == "free slip" ? MediumWallModel::free_slip :
+             name == "no slip"   ? MediumWallModel::no_slip :
+                                   MediumWallModel::johnson_jackson;
+    };
+    wall_model        = wall_model_of(prm.get("wall model"));
+    distributor_model = wall_model_of(prm.get("distributor model"));
     specularity      = prm.get_double("specularity coefficient");
     wall_restitution = prm.get_double("wall restitution coefficient");
     prm.leave_subsection();

@@ -264,23 +264,28 @@ namespace flotsam::continuum
     DoFTools::make_hanging_node_constraints(dof_velocity, constraints_v);
     if (manufactured)
       {
-        for (const auto id : {boundary_id::inlet, boundary_id::outlet})
-          VectorTools::interpolate_boundary_values(mapping, dof_velocity, id,
-                                                   *manufactured->velocity,
-                                                   constraints_v);
-        std::vector<bool> at_walls(n_velocity_components, true);
-        if (manufactured->medium_walls_follow_wall_model)
-          std::fill(at_walls.begin() + dim, at_walls.end(), false);
-        VectorTools::interpolate_boundary_values(mapping, dof_velocity, boundary_id::wall,
-                                                 *manufactured->velocity, constraints_v,
-                                                 ComponentMask(at_walls));
-        if (!manufactured->medium_walls_follow_wall_model)
+        VectorTools::interpolate_boundary_values(mapping, dof_velocity, boundary_id::outlet,
+                                                 *manufactured->velocity, constraints_v);
+        const auto imposed = [&](const bool medium_follows_model) {
+          std::vector<bool> components(n_velocity_components, true);
+          if (medium_follows_model)
+            std::fill(components.begin() + dim, components.end(), false);
+          return ComponentMask(components);
+        };
+        VectorTools::interpolate_boundary_values(
+          mapping, dof_velocity, boundary_id::wall, *manufactured->velocity, constraints_v,
+          imposed(manufactured->medium_walls_follow_wall_model));
+        VectorTools::interpolate_boundary_values(
+          mapping, dof_velocity, boundary_id::inlet, *manufactured->velocity, constraints_v,
+          imposed(manufactured->medium_distributor_follows_model));
+        if (!manufactured->medium_walls_follow_wall_model &&
+            !manufactured->medium_distributor_follows_model)
           {
             constraints_v.close();
             return;
           }
-        // The loop below then constrains only the medium at the walls: every
-        // other boundary dof already is.
+        // The loop below then constrains only the medium where it follows
+        // its model: every other boundary dof already is.
       }
 
     const double tol = 1e-9 * geometry.height;
@@ -333,10 +338,14 @@ namespace flotsam::continuum
                       double       value         = 0.;
                       if (gas_component && inlet && axis == dim - 1)
                         value = prm.inlet_superficial_velocity / eps_g;
+                      // The gas enters through the distributor with no
+                      // slip; the medium follows its own condition there.
                       const bool slip =
-                        gas_component ? prm.gas_wall_slip :
-                                        prm.wall_model != MediumWallModel::no_slip;
-                      if (!inlet && slip)
+                        gas_component ?
+                          !inlet && prm.gas_wall_slip :
+                          prm.medium_condition(face->boundary_id()) !=
+                            MediumWallModel::no_slip;
+                      if (slip)
                         fixed = (axis == normal_axis);
                       const types::global_dof_index dof = cell->vertex_dof_index(v, c);
                       if (fixed && !constraints_v.is_constrained(dof))

@@ -127,7 +127,7 @@ namespace flotsam::continuum
       }
 
     const auto  &m         = prm.medium;
-    const bool johnson_jackson = prm.wall_model == MediumWallModel::johnson_jackson;
+    const bool johnson_jackson = prm.any_johnson_jackson();
     const QGauss<dim - 1> face_quad(2);
     FEFaceValues<dim>     wall_face_values(mapping, fe_scalar, face_quad,
                                        update_values | update_JxW_values);
@@ -273,9 +273,10 @@ namespace flotsam::continuum
   }
 
   // Johnson & Jackson (1987) wall shear: the traction -c_w u_slip on the
-  // medium at the side walls, lumped onto the wall nodes (implicit, with
-  // c_w of eps_m and Theta at t^n). It is added to every medium component:
-  // the normal one is constrained to zero, so only the slip feels it.
+  // medium at the faces with that condition (side walls, distributor),
+  // lumped onto their nodes (implicit, with c_w of eps_m and Theta at t^n).
+  // It is added to every medium component: the normal one is constrained to
+  // zero, so only the slip feels it.
   template <int dim>
   void
   TwoFluidSolver<dim>::add_johnson_jackson_friction(
@@ -287,7 +288,10 @@ namespace flotsam::continuum
     const auto         &face_quad = ffv.get_quadrature();
     std::vector<double> e_q(face_quad.size()), th_q(face_quad.size());
     for (const unsigned int f : cell->face_indices())
-      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == boundary_id::wall)
+      if (cell->face(f)->at_boundary() &&
+          cell->face(f)->boundary_id() != boundary_id::outlet &&
+          prm.medium_condition(cell->face(f)->boundary_id()) ==
+            MediumWallModel::johnson_jackson)
         {
           ffv.reinit(cell, f);
           ffv.get_function_values(eps_m, e_q);

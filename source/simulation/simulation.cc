@@ -225,10 +225,14 @@ namespace flotsam
         using continuum::MediumWallModel;
         const auto &f  = prm.fluid;
         const bool  jj = f.wall_model == MediumWallModel::johnson_jackson;
+        const auto  name = [](const MediumWallModel model) {
+          return model == MediumWallModel::johnson_jackson ? "Johnson-Jackson" :
+                 model == MediumWallModel::free_slip       ? "free slip" :
+                                                             "no slip";
+        };
         pcout << "flotsam: closures: Theta " << f.granular_temperature->description()
-              << ", medium walls "
-              << (jj ? "Johnson-Jackson" :
-                  f.wall_model == MediumWallModel::free_slip ? "free slip" : "no slip")
+              << ", medium walls " << name(f.wall_model) << " (distributor "
+              << name(f.distributor_model) << ")"
               << ", gas walls " << (f.gas_wall_slip ? "free slip" : "no slip")
               << ", gas-medium drag Gidaspow"
               << (f.drag_switch == closures::DragSwitch::arctan_blend ? " (blended)" : "")

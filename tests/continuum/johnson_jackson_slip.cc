@@ -11,7 +11,7 @@
 //   u_s = f W / (2 c_w),  c_w = pi sqrt(3) phi' rho_m eps_m g0 sqrt(Theta)
 //                                 / (6 eps_m,max),
 // independent of the viscosity, while the centre excess u(W/2) - u_s =
-// f W^2 / (8 mu_m) checks mu_m. Both are computed here by hand (Lun et al.
+// f W^2 / (8 mu_m) checks mu_m. Both are computed by hand (Lun et al.
 // 1984 with beta = 0, Carnahan-Starling g0). Q1 elements are nodally exact
 // for this profile, so the tolerances (1 %) only leave room for the
 // upwinded convection, whose cell Reynolds number is ~1e-3 here.
@@ -20,7 +20,7 @@
 
 #include <deal.II/numerics/vector_tools.h>
 
-#include "manufactured_tools.h"
+#include "johnson_jackson_tools.h"
 
 int
 main(int argc, char **argv)
@@ -29,23 +29,7 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const double eps = 0.3, theta = 1e-2, specularity = 0.05, force = 100., W = 0.001,
                H = 0.002;
-  // Lun et al. (1984) with beta = 0 (doc/theory/model.md 3.1) and the wall
-  // slip coefficient, by hand.
   double mu_m = 0., c_w = 0.;
-  const auto hand_computed = [&](const flotsam::Parameters &prm) {
-    const auto  &m = prm.fluid.medium;
-    const double e = m.restitution, eta = 0.5 * (1. + e), rho = m.density, d = m.diameter;
-    const double g0    = (1. - 0.5 * eps) / std::pow(1. - eps, 3);
-    const double Sigma = eps * g0, spi = std::sqrt(M_PI);
-    const double mu_dil = 5. / 96. * rho * d * spi * std::sqrt(theta);
-    const double mu_b   = 256. / (5. * M_PI) * mu_dil * eps * Sigma;
-    mu_m = (2. + 1.6) / 3. *
-           (mu_dil / (eta * (2. - eta) * g0) * (1. + 1.6 * eta * Sigma) *
-              (1. + 1.6 * eta * (3. * eta - 2.) * Sigma) +
-            0.6 * eta * mu_b);
-    c_w = M_PI * std::sqrt(3.) * specularity * rho * eps * g0 * std::sqrt(theta) /
-          (6. * m.packing_fraction);
-  };
   const auto slip   = [&] { return force * W / (2. * c_w); };
   const auto excess = [&] { return force * W * W / (8. * mu_m); };
 
@@ -75,7 +59,9 @@ main(int argc, char **argv)
     end
   )" + std::string(test::steady_state_stepping),
     [&](const flotsam::Parameters &prm) {
-      hand_computed(prm);
+      const auto by_hand = test::slip_by_hand(prm, eps, theta, specularity);
+      mu_m               = by_hand.mu_m;
+      c_w                = by_hand.c_w;
       const double u_s = slip(), mu = mu_m;
       const auto profile = [=](const Point<2> &x, dealii::Vector<double> &v) {
         v    = 0.;
@@ -94,21 +80,8 @@ main(int argc, char **argv)
 
   // From rest (the manufactured start) to the steady state; the viscous
   // time rho eps W^2 / mu_m is about 0.05 s.
-  const auto  &u      = bed.solver->velocities();
-  double       change = 1.;
-  unsigned int steps  = 0;
-  while (change > 1e-12 && steps < 3000)
-    {
-      const auto previous = u;
-      const auto report   = bed.solver->advance(2e-3);
-      AssertThrow(report.accepted, ExcMessage(report.failure));
-      change = 0.;
-      for (const auto i : u.locally_owned_elements())
-        change = std::max(change, std::abs(u(i) - previous(i)));
-      change /= slip();
-      ++steps;
-    }
-  test::check_below("relative change of the velocity in the last step", change, 1e-12);
+  test::step_to_steady_velocities(bed, 2e-3, slip(), 1e-12, 3000);
+  const auto &u = bed.solver->velocities();
 
   const auto medium_velocity = [&](const double x) {
     dealii::Vector<double> v(4);

@@ -9,7 +9,7 @@ namespace flotsam::continuum
 {
   // A steady manufactured solution for verification (doc/verification.md,
   // "MMS"): the solver imposes its velocities on every boundary (the medium
-  // at the side walls excepted if medium_walls_follow_wall_model), starts
+  // at the side walls or on the distributor excepted if told), starts
   // from its pressure and medium fraction, and adds its sources to the
   // equations, so that the discrete steady state approximates it. Each
   // source is the residual of the continuous equation at the exact fields,
@@ -33,6 +33,8 @@ namespace flotsam::continuum
     // Johnson-Jackson) instead of the manufactured velocity, so that a wall
     // condition can be verified against its analytic consequence.
     bool medium_walls_follow_wall_model = false;
+    // The same for the medium on the distributor and its condition there.
+    bool medium_distributor_follows_model = false;
   };
 } // namespace flotsam::continuum
 

@@ -6,6 +6,7 @@
 #include <flotsam/closures/drag.h>
 #include <flotsam/closures/kinetic_theory.h>
 #include <flotsam/continuum/granular_temperature.h>
+#include <flotsam/core/bed_geometry.h>
 
 #include <memory>
 
@@ -49,6 +50,7 @@ namespace flotsam::continuum
     closures::DragSwitch       drag_switch;
     std::shared_ptr<const GranularTemperatureModel> granular_temperature;
     MediumWallModel            wall_model;
+    MediumWallModel            distributor_model;
     double                     specularity;      // phi' of Johnson-Jackson [-]
     double                     wall_restitution; // e_w of Johnson-Jackson [-]
 
@@ -61,6 +63,21 @@ namespace flotsam::continuum
     double       dilute_limit;
     bool         medium_continuity_defect;
     bool         theta_once_per_step;
+
+    // The medium's condition on a boundary face: the side walls' or the
+    // distributor's (the outlet has none).
+    MediumWallModel
+    medium_condition(const dealii::types::boundary_id id) const
+    {
+      return id == boundary_id::inlet ? distributor_model : wall_model;
+    }
+
+    bool
+    any_johnson_jackson() const
+    {
+      return wall_model == MediumWallModel::johnson_jackson ||
+             distributor_model == MediumWallModel::johnson_jackson;
+    }
 
     // Void fraction of the packed bed, eps_g* = 1 - eps_m,max.
     double
