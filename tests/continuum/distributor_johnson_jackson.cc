@@ -4,7 +4,8 @@
 // distributor at y = 0 and the profile's symmetry plane at the top (the
 // manufactured-solution hook: the force is its medium momentum source, the
 // medium on the distributor follows its model, the side walls and the top
-// carry the analytic profile). No gravity; a gas without viscosity that
+// carry the analytic profile; the layer is four times as wide as high, so
+// that the side walls' imposed slip does not set the middle's). No gravity; a gas without viscosity that
 // moves with the medium, so there is no drag. The steady profile is
 //   u(y) = u_s + f y (2 H - y) / (2 mu_m),
 // and the condition mu_m du/dn = -c_w u_s (Johnson & Jackson 1987) with
@@ -12,11 +13,13 @@
 //   u_s = f H / c_w,  c_w = pi sqrt(3) phi' rho_m eps_m g0 sqrt(Theta)
 //                             / (6 eps_m,max),
 // while the medium may not cross the plate (it does not enter with the
-// gas). The top minus slip velocity f H^2 / (2 mu_m) checks mu_m. Both by
-// hand (Lun et al. 1984 with beta = 0, Carnahan-Starling g0). Q1 elements
-// are nodally exact for this profile; the 1 % leaves room for the upwinded
-// convection (cell Reynolds number ~1e-3). With the landed `no slip` the
-// slip would be 0 and the first two checks fail.
+// gas). The mid-height minus slip velocity 3 f H^2 / (8 mu_m) checks mu_m.
+// Both by hand (Lun et al. 1984 with beta = 0, Carnahan-Starling g0). Q1
+// elements are nodally exact for this profile; the 1 % leaves room for the
+// upwinded convection (cell Reynolds number ~1e-3). With `no slip` on the
+// distributor the slip would be 0 and every check but the first fail.
+// That the medium does not cross the plate is not checked here: nothing
+// pushes it across.
 
 #include <deal.II/base/function.h>
 
@@ -29,11 +32,13 @@ main(int argc, char **argv)
 {
   using namespace dealii;
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const double eps = 0.3, theta = 1e-2, specularity = 0.05, force = 100., W = 0.001,
+  const double eps = 0.3, theta = 1e-2, specularity = 0.05, force = 100., W = 0.004,
                H = 0.001;
   double mu_m = 0., c_w = 0.;
   const auto slip   = [&] { return force * H / c_w; };
-  const auto excess = [&] { return force * H * H / (2. * mu_m); };
+  const auto profile_at = [&](const double y) {
+    return slip() + force * y * (2. * H - y) / (2. * mu_m);
+  };
 
   test::ContinuumBed<2> bed(
     R"(
@@ -42,9 +47,9 @@ main(int argc, char **argv)
       set gravity   = 0
     end
     subsection geometry
-      set width  = 0.001
+      set width  = 0.004
       set height = 0.001
-      set cells  = 8, 16
+      set cells  = 32, 8
     end
     subsection gas
       set viscosity = 0
@@ -92,17 +97,15 @@ main(int argc, char **argv)
                              Point<2>(0.5 * W, y), v);
     return v;
   };
-  const auto plate = medium_velocity(0.), quarter = medium_velocity(0.25 * W),
-             top = medium_velocity(H);
+  const auto plate = medium_velocity(0.), quarter = medium_velocity(0.25 * H),
+             middle = medium_velocity(0.5 * H);
   test::out() << "mu_m = " << std::setprecision(4) << mu_m << " Pa s, c_w = " << c_w
               << " kg/(m^2 s)" << std::endl;
   test::check_relative("medium slip along the distributor [m/s] vs f H / c_w", plate(2),
                        slip(), 0.01);
   test::check_relative("medium at y = H/4 [m/s] vs the profile", quarter(2),
-                       slip() + force * 0.25 * H * 1.75 * H / (2. * mu_m), 0.01);
-  test::check_relative("top minus slip velocity [m/s] vs f H^2 / (2 mu_m)",
-                       top(2) - plate(2), excess(), 0.01);
-  test::check_below("|medium velocity through the distributor| [m/s]", std::abs(plate(3)),
-                    1e-12);
+                       profile_at(0.25 * H), 0.01);
+  test::check_relative("mid-height minus slip velocity [m/s] vs 3 f H^2 / (8 mu_m)",
+                       middle(2) - plate(2), profile_at(0.5 * H) - slip(), 0.01);
   return test::exit_code();
 }
