@@ -25,6 +25,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace flotsam::continuum
 {
@@ -308,6 +310,14 @@ namespace flotsam::continuum
               // Walls are planes of the box; the normal is the axis on
               // whose bounding plane the face lies.
               unsigned int normal_axis = dim - 1;
+              if (inlet && std::abs(face->center()[dim - 1]) > tol)
+                {
+                  std::ostringstream height;
+                  height << std::setprecision(6) << face->center()[dim - 1];
+                  throw RunError("an inlet face at height " + height.str() +
+                                 " m is not on the bottom of the box; the "
+                                 "distributor must be the bottom plane");
+                }
               if (!inlet)
                 {
                   normal_axis = numbers::invalid_unsigned_int;
