@@ -75,10 +75,11 @@ namespace flotsam::continuum
                       "no slip holds both components at zero; free slip and "
                       "johnson jackson hold only the vertical one, johnson "
                       "jackson with the side walls' friction and granular "
-                      "energy flux (doc/theory/model.md 3.3). No slip leaves "
-                      "the medium still along the plate, so a particle lying "
-                      "there feels no drag from the circulation above "
-                      "(doc/validation.md, the distributor) [-].");
+                      "energy flux (doc/theory/model.md 3.3). The choice "
+                      "does not free heavy particles lying on the plate: "
+                      "there the medium's vertical drag is missing whatever "
+                      "it does along it (doc/validation.md, the "
+                      "distributor) [-].");
     prm.declare_entry("specularity coefficient", "0.05", Patterns::Double(0., 1.),
                       "Johnson-Jackson specularity phi': the fraction of "
                       "wall collisions that transfer tangential momentum "
