@@ -143,9 +143,7 @@ namespace flotsam::continuum
           if (johnson_jackson && cell->at_boundary())
             for (const unsigned int f : cell->face_indices())
               if (cell->face(f)->at_boundary() &&
-                  cell->face(f)->boundary_id() != boundary_id::outlet &&
-                  prm.medium_condition(cell->face(f)->boundary_id()) ==
-                    MediumWallModel::johnson_jackson)
+                  prm.johnson_jackson_on(cell->face(f)->boundary_id()))
                 {
                   ffv.reinit(cell, f);
                   ffv.get_function_values(eps_m, e_face);

@@ -289,9 +289,7 @@ namespace flotsam::continuum
     std::vector<double> e_q(face_quad.size()), th_q(face_quad.size());
     for (const unsigned int f : cell->face_indices())
       if (cell->face(f)->at_boundary() &&
-          cell->face(f)->boundary_id() != boundary_id::outlet &&
-          prm.medium_condition(cell->face(f)->boundary_id()) ==
-            MediumWallModel::johnson_jackson)
+          prm.johnson_jackson_on(cell->face(f)->boundary_id()))
         {
           ffv.reinit(cell, f);
           ffv.get_function_values(eps_m, e_q);

@@ -72,6 +72,15 @@ namespace flotsam::continuum
       return id == boundary_id::inlet ? distributor_model : wall_model;
     }
 
+    // Whether the Johnson-Jackson friction and energy flux act on a
+    // boundary face of this id.
+    bool
+    johnson_jackson_on(const dealii::types::boundary_id id) const
+    {
+      return id != boundary_id::outlet &&
+             medium_condition(id) == MediumWallModel::johnson_jackson;
+    }
+
     bool
     any_johnson_jackson() const
     {
