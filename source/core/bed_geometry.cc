@@ -1,3 +1,4 @@
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
 #include <deal.II/distributed/tria.h>
@@ -35,6 +36,17 @@ namespace flotsam
                       "span the box given by width/height/depth and use the "
                       "boundary ids 0 = walls, 1 = inlet, 2 = outlet. Empty: "
                       "a structured mesh with 'cells'.");
+    prm.declare_entry("distributor refinement", "0", Patterns::Integer(0, 4),
+                      "Times the cells along the distributor (the gas inlet) "
+                      "are halved before the run, each time the bottom-most "
+                      "row only: 1 splits the bottom row into two rows of "
+                      "half height (and half width), 2 the lower of those "
+                      "again. It resolves the medium's velocity within a "
+                      "resting particle's radius of the plate; the rows above "
+                      "meet the coarser cells with hanging nodes. Not with "
+                      "adaptive refinement, and on several MPI ranks only "
+                      "while the refined cells stay larger than the DEM "
+                      "contact range [-].");
     prm.leave_subsection();
 
     prm.enter_subsection("medium");
@@ -52,6 +64,7 @@ namespace flotsam
     height    = prm.get_double("height");
     depth     = prm.get_double("depth");
     mesh_file = prm.get("mesh file");
+    distributor_refinement = prm.get_integer("distributor refinement");
     const auto c = Utilities::string_to_int(
       Utilities::split_string_list(prm.get("cells")));
     prm.leave_subsection();
@@ -164,6 +177,39 @@ namespace flotsam
                            " as set in section geometry");
   }
 
+  template <int dim>
+  void
+  BedGeometry::refine_along_distributor(
+    parallel::distributed::Triangulation<dim, dim> &tria) const
+  {
+    for (unsigned int level = 0; level < distributor_refinement; ++level)
+      {
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->is_locally_owned() && cell->at_boundary())
+            for (const auto &face : cell->face_iterators())
+              if (face->at_boundary() && face->boundary_id() == boundary_id::inlet)
+                {
+                  cell->set_refine_flag();
+                  break;
+                }
+        tria.execute_coarsening_and_refinement();
+      }
+  }
+
+  template <int dim>
+  unsigned int
+  BedGeometry::distributor_level(
+    const parallel::distributed::Triangulation<dim, dim> &tria)
+  {
+    unsigned int deepest = 0;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->at_boundary())
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary() && face->boundary_id() == boundary_id::inlet)
+            deepest = std::max(deepest, static_cast<unsigned int>(cell->level()));
+    return Utilities::MPI::max(deepest, tria.get_communicator());
+  }
+
   template double
   BedGeometry::extent<2>(unsigned int) const;
   template double
@@ -174,4 +220,16 @@ namespace flotsam
   template void
   BedGeometry::create_mesh<3>(
     parallel::distributed::Triangulation<3, 3> &) const;
+  template void
+  BedGeometry::refine_along_distributor<2>(
+    parallel::distributed::Triangulation<2, 2> &) const;
+  template void
+  BedGeometry::refine_along_distributor<3>(
+    parallel::distributed::Triangulation<3, 3> &) const;
+  template unsigned int
+  BedGeometry::distributor_level<2>(
+    const parallel::distributed::Triangulation<2, 2> &);
+  template unsigned int
+  BedGeometry::distributor_level<3>(
+    const parallel::distributed::Triangulation<3, 3> &);
 } // namespace flotsam

@@ -1,3 +1,4 @@
+#include <flotsam/core/input_error.h>
 #include <flotsam/simulation/parameters.h>
 
 namespace flotsam
@@ -26,5 +27,11 @@ namespace flotsam
     layers.parse_parameters(prm);
     separation.parse_parameters(prm);
     coupling.parse_parameters(prm);
+    // The adaptation would coarsen the distributor's rows again.
+    if (adaptation.enabled && geometry.distributor_refinement > 0)
+      throw InputError("geometry/distributor refinement",
+                       "cannot be combined with adaptive refinement yet (set "
+                       "'adaptive refinement/enabled = false' or the "
+                       "distributor refinement to 0)");
   }
 } // namespace flotsam

@@ -123,6 +123,8 @@ namespace flotsam
       load_checkpoint_mesh();
     else if (prm.adaptation.enabled && prm.fluid.enabled)
       refine_initial_mesh_at_bed_surface(tria, prm.fluid.static_bed_height, prm.adaptation);
+    else
+      prm.geometry.refine_along_distributor(tria);
     dem = std::make_unique<dem::DEMSolver<dim>>(
       tria, mapping, prm.geometry, prm.particles,
       prm.control.template gravity<dim>(), prm.control.dem_steps_per_collision);
@@ -208,7 +210,11 @@ namespace flotsam
     if (dim == 3)
       pcout << prm.geometry.depth << " m x ";
     pcout << prm.geometry.height << " m (x, " << (dim == 3 ? "y, z" : "y")
-          << "), " << tria.n_global_active_cells() << " cells\n"
+          << "), " << tria.n_global_active_cells() << " cells";
+    if (prm.geometry.distributor_refinement > 0)
+      pcout << ", those along the distributor halved "
+            << prm.geometry.distributor_refinement << " time(s)";
+    pcout << "\n"
           << "flotsam: " << dem->n_particles() << " particles of "
           << prm.particles.diameter << " m in " << prm.particles.n_classes()
           << " density classes; smallest collision time "

@@ -186,6 +186,13 @@ namespace flotsam
                          " cells (width, height" + (dim == 3 ? ", depth" : "") +
                          "); this input makes another");
     tria.load((dir / "mesh").string());
+    if (!prm.adaptation.enabled &&
+        BedGeometry::distributor_level(tria) != prm.geometry.distributor_refinement)
+      throw InputError("geometry/distributor refinement",
+                       "the checkpoint in '" + dir.string() + "' is of a mesh refined " +
+                         std::to_string(BedGeometry::distributor_level(tria)) +
+                         " time(s) along the distributor; this input asks for " +
+                         std::to_string(prm.geometry.distributor_refinement));
   }
 
   // Called by setup() on the mesh of the checkpoint, after the physics

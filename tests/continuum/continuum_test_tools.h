@@ -211,6 +211,7 @@ namespace test
       handler.parse_input_from_string(parameters);
       prm.parse_parameters(handler);
       prm.geometry.create_mesh(tria);
+      prm.geometry.refine_along_distributor(tria);
       solver = std::make_unique<flotsam::continuum::TwoFluidSolver<dim>>(
         tria, mapping, prm.fluid, prm.geometry,
         prm.control.template gravity<dim>(), timer);

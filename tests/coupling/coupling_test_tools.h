@@ -135,6 +135,7 @@ namespace test
       handler.parse_input_from_string(parameters);
       prm.parse_parameters(handler);
       prm.geometry.create_mesh(tria);
+      prm.geometry.refine_along_distributor(tria);
       if (refine)
         refine(tria);
       continuum = std::make_unique<flotsam::continuum::TwoFluidSolver<dim>>(

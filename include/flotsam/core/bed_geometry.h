@@ -34,6 +34,8 @@ namespace flotsam
     // entry lists them as width, height[, depth].
     std::array<unsigned int, 3> cells;
     std::string                 mesh_file;
+    // Times the cells along the distributor are halved before the run.
+    unsigned int                distributor_refinement = 0;
     double                      static_bed_height;
 
     static void
@@ -51,10 +53,26 @@ namespace flotsam
     double
     cell_aspect_ratio(unsigned int dim) const;
 
+    // The coarse mesh only: a checkpoint's mesh is loaded onto it.
     template <int dim>
     void
     create_mesh(
       dealii::parallel::distributed::Triangulation<dim, dim> &tria) const;
+
+    // Halves the cells that touch the distributor 'distributor_refinement'
+    // times, each time the bottom-most row only, so the rows above step up
+    // by one level each (p4est's 2:1 balance holds).
+    template <int dim>
+    void
+    refine_along_distributor(
+      dealii::parallel::distributed::Triangulation<dim, dim> &tria) const;
+
+    // How often the cells along the distributor of a mesh are refined (the
+    // deepest level of the cells with an inlet face, over all ranks).
+    template <int dim>
+    static unsigned int
+    distributor_level(
+      const dealii::parallel::distributed::Triangulation<dim, dim> &tria);
   };
 } // namespace flotsam
 
