@@ -14,7 +14,8 @@ add_test(NAME diagnostics/amr_study_statistics
 add_test(NAME diagnostics/forces_at_height
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/forces-at-height --self-test)
 # The particles on the distributor of scripts/distributor-particles on a
-# synthetic run: counts per class, who stayed and who left, and the mean
-# vertical forces per weight on and above the plate (its --self-test).
+# synthetic run: counts per class, who stayed and who left, the mean
+# vertical forces per weight on and above the plate, and the medium's
+# vertical velocity interpolated between node rows (its --self-test).
 add_test(NAME diagnostics/distributor_particles
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/distributor-particles --self-test)
