@@ -58,7 +58,8 @@ namespace test
   )";
 
   // Runs flotsam on the input text (later entries override earlier ones)
-  // and returns what it printed, which is kept off the test's output.
+  // and returns what it printed, which is kept off the test's output. An
+  // error thrown by the run passes on, with std::cout given back first.
   inline std::string
   run_application(const std::string &input)
   {
@@ -68,9 +69,15 @@ namespace test
     flotsam::Parameters prm;
     prm.parse_parameters(handler);
     std::ostringstream log;
-    auto              *terminal = std::cout.rdbuf(log.rdbuf());
+    struct Capture
+    {
+      std::streambuf *terminal;
+      ~Capture()
+      {
+        std::cout.rdbuf(terminal);
+      }
+    } capture{std::cout.rdbuf(log.rdbuf())};
     flotsam::run_simulation(prm, false);
-    std::cout.rdbuf(terminal);
     return log.str();
   }
 

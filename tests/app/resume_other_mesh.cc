@@ -7,61 +7,43 @@
 // the stop, which the uniform 10 x 30 mesh does not have).
 
 #include <deal.II/base/mpi.h>
-#include <deal.II/base/parameter_handler.h>
 
 #include <flotsam/core/input_error.h>
-#include <flotsam/simulation/simulation.h>
 
 #include "../coupling/coupling_test_tools.h"
-
-#include <fstream>
+#include "app_test_tools.h"
 
 namespace
 {
-  flotsam::Parameters
-  parameters(const double end_time, const bool resume, const std::string &geometry)
-  {
-    dealii::ParameterHandler handler;
-    flotsam::Parameters::declare_parameters(handler);
-    handler.parse_input_from_string(
-      test::gently_fluidized_column + test::light_and_heavy_particles + R"(
-      subsection simulation
-        set output directory     = resume-other-mesh
-        set end time             = )" +
-      std::to_string(end_time) + R"(
-        set resume               = )" +
-      (resume ? "true" : "false") + R"(
-        set checkpoint interval  = 0.02
-        set overwrite output     = true
-        set output interval      = 0
-        set diagnostics interval = 0.01
-        set progress interval    = 0
-        set timer summary        = false
-      end
-      subsection geometry)" + geometry + R"(
-      end)");
-    flotsam::Parameters prm;
-    prm.parse_parameters(handler);
-    return prm;
-  }
-
   // The run's log, or the input error's message.
   std::string
   run(const double end_time, const bool resume, const std::string &geometry)
   {
-    std::ostringstream log;
-    auto              *terminal = std::cout.rdbuf(log.rdbuf());
-    std::string        error;
     try
       {
-        flotsam::run_simulation(parameters(end_time, resume, geometry), false);
+        return test::run_application(
+          test::gently_fluidized_column + test::light_and_heavy_particles + R"(
+          subsection simulation
+            set output directory     = resume-other-mesh
+            set end time             = )" +
+          std::to_string(end_time) + R"(
+            set resume               = )" +
+          (resume ? "true" : "false") + R"(
+            set checkpoint interval  = 0.02
+            set overwrite output     = true
+            set output interval      = 0
+            set diagnostics interval = 0.01
+            set progress interval    = 0
+            set timer summary        = false
+          end
+          subsection geometry)" +
+          geometry + R"(
+          end)");
       }
     catch (const flotsam::InputError &e)
       {
-        error = e.what();
+        return std::string("error: ") + e.what();
       }
-    std::cout.rdbuf(terminal);
-    return error.empty() ? log.str() : "error: " + error;
   }
 
   std::string
