@@ -177,6 +177,20 @@ namespace flotsam
                            " as set in section geometry");
   }
 
+  namespace
+  {
+    template <class CellIterator>
+    bool
+    touches_distributor(const CellIterator &cell)
+    {
+      if (cell->at_boundary())
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary() && face->boundary_id() == boundary_id::inlet)
+            return true;
+      return false;
+    }
+  } // namespace
+
   template <int dim>
   void
   BedGeometry::refine_along_distributor(
@@ -185,13 +199,8 @@ namespace flotsam
     for (unsigned int level = 0; level < distributor_refinement; ++level)
       {
         for (const auto &cell : tria.active_cell_iterators())
-          if (cell->is_locally_owned() && cell->at_boundary())
-            for (const auto &face : cell->face_iterators())
-              if (face->at_boundary() && face->boundary_id() == boundary_id::inlet)
-                {
-                  cell->set_refine_flag();
-                  break;
-                }
+          if (cell->is_locally_owned() && touches_distributor(cell))
+            cell->set_refine_flag();
         tria.execute_coarsening_and_refinement();
       }
   }
@@ -203,10 +212,8 @@ namespace flotsam
   {
     unsigned int deepest = 0;
     for (const auto &cell : tria.active_cell_iterators())
-      if (cell->is_locally_owned() && cell->at_boundary())
-        for (const auto &face : cell->face_iterators())
-          if (face->at_boundary() && face->boundary_id() == boundary_id::inlet)
-            deepest = std::max(deepest, static_cast<unsigned int>(cell->level()));
+      if (cell->is_locally_owned() && touches_distributor(cell))
+        deepest = std::max(deepest, static_cast<unsigned int>(cell->level()));
     return Utilities::MPI::max(deepest, tria.get_communicator());
   }
 
