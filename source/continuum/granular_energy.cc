@@ -185,12 +185,17 @@ namespace flotsam::continuum
     // The lumped terms go in after the hanging-node condensation, as in
     // the eps_m transport, so that the M-matrix property survives it.
     Vector rhs(layout_s->owned_vector());
-    for (const auto i : owned_s)
-      {
-        matrix_t.add(i, i, lumped_diagonal(i));
-        if (!constraints_s.is_constrained(i))
-          rhs(i) = lumped_rhs(i);
-      }
+    {
+      const auto diagonal = owned_nodes.scalar(lumped_diagonal),
+                 lumped   = owned_nodes.scalar(lumped_rhs);
+      double *r = owned_nodes.writable_scalar(rhs);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        {
+          matrix_t.add(owned_nodes.index(k), owned_nodes.index(k), diagonal[k]);
+          if (!owned_nodes.hanging(k))
+            r[k] = lumped[k];
+        }
+    }
     matrix_t.compress(VectorOperation::add);
     rhs.compress(VectorOperation::insert);
 
@@ -200,8 +205,11 @@ namespace flotsam::continuum
     assign(solution, theta);
     const unsigned int its =
       internal::solve_gmres(matrix_t, solution, rhs, ilu, prm.linear_tolerance);
-    for (const auto i : owned_s)
-      solution(i) = std::max(double(solution(i)), granular_energy->theta_floor);
+    {
+      double *t = owned_nodes.writable_scalar(solution);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        t[k] = std::max(t[k], granular_energy->theta_floor);
+    }
     solution.compress(VectorOperation::insert);
     constraints_s.distribute(solution);
     assign(theta, solution);
@@ -214,15 +222,19 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::update_kinetic_pressure()
   {
     Vector owned(layout_s->owned_vector());
-    for (const auto i : owned_s)
-      {
-        const double em = std::clamp(double(eps_m(i)), 0., 1.);
-        owned(i) = em < internal::kinetic_theory_dilute_limit ?
-                     0. :
-                     closures::lun_granular_pressure(
-                       em, theta(i), closures::radial_distribution_function(em, prm.medium),
-                       prm.medium);
-      }
+    {
+      const auto e = owned_nodes.scalar(eps_m), th = owned_nodes.scalar(theta);
+      double    *out = owned_nodes.writable_scalar(owned);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        {
+          const double em = std::clamp(e[k], 0., 1.);
+          out[k]          = em < internal::kinetic_theory_dilute_limit ?
+                              0. :
+                              closures::lun_granular_pressure(
+                                em, th[k], closures::radial_distribution_function(em, prm.medium),
+                                prm.medium);
+        }
+    }
     owned.compress(VectorOperation::insert);
     constraints_s.distribute(owned);
     assign(p_kinetic, owned);

@@ -26,35 +26,36 @@ namespace flotsam::continuum
     double d_theta = 0., theta_max = 0.;
     std::array<double, 6> squares{};
     bool   finite  = true;
-    const double *e_l = local_values(eps_m), *e_prev_l = local_values(previous_eps),
-                 *u_l = local_values(u), *u_prev_l = local_values(previous_u);
-    for (const auto i : owned_s)
+    const double *e_l = local_values(eps_m), *u_l = local_values(u),
+                 *u_prev_l = local_values(previous_u);
+    const auto e = owned_nodes.scalar(eps_m), e_prev = owned_nodes.scalar(previous_eps),
+               th = owned_nodes.scalar(theta), th_prev = owned_nodes.scalar(previous_theta),
+               volumes = owned_nodes.scalar(lumped_volume);
+    const auto u_n = owned_nodes.velocity(u), u_prev = owned_nodes.velocity(previous_u);
+    for (unsigned int k = 0; k < owned_nodes.size(); ++k)
       {
-        const double e = eps_m(i);
-        finite  = finite && std::isfinite(e) && std::isfinite(theta(i));
-        eps_min = std::min(eps_min, e);
-        eps_max = std::max(eps_max, e);
-        d_eps   = std::max(d_eps, std::abs(e - previous_eps(i)));
-        d_theta   = std::max(d_theta, std::abs(theta(i) - previous_theta(i)));
-        theta_max = std::max(theta_max, double(theta(i)));
+        finite    = finite && std::isfinite(e[k]) && std::isfinite(th[k]);
+        eps_min   = std::min(eps_min, e[k]);
+        eps_max   = std::max(eps_max, e[k]);
+        d_eps     = std::max(d_eps, std::abs(e[k] - e_prev[k]));
+        d_theta   = std::max(d_theta, std::abs(th[k] - th_prev[k]));
+        theta_max = std::max(theta_max, th[k]);
         if (prm.convergence_norm != ConvergenceNorm::rms)
           continue;
-        const double       volume = lumped_volume(i);
-        const unsigned int node   = relevant_s.index_within_set(i);
-        if (std::max(e_l[node], e_prev_l[node]) >= internal::medium_presence_limit)
+        const double volume = volumes[k];
+        if (std::max(e[k], e_prev[k]) >= internal::medium_presence_limit)
           {
-            squares[0] += volume * (e - previous_eps(i)) * (e - previous_eps(i));
+            squares[0] += volume * (e[k] - e_prev[k]) * (e[k] - e_prev[k]);
             squares[1] += volume;
           }
         for (unsigned int c = 0; c < 2 * dim; ++c)
-          if (c < dim || e_l[node] >= internal::medium_presence_limit)
+          if (c < dim || e[k] >= internal::medium_presence_limit)
             {
-              const unsigned int lid    = node_velocity_lids[node][c];
-              const double       change = u_l[lid] - u_prev_l[lid];
+              const double change = u_n(k, c) - u_prev(k, c);
               squares[2] += volume * change * change;
               squares[3] += volume;
             }
-        const double theta_change = theta(i) - previous_theta(i);
+        const double theta_change = th[k] - th_prev[k];
         squares[4] += volume * theta_change * theta_change;
         squares[5] += volume;
       }

@@ -18,6 +18,7 @@
 #include "discrete_operators.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace flotsam::continuum
@@ -140,37 +141,46 @@ namespace flotsam::continuum
     // positive entry and break the M-matrix property.
     // (Constrained rows get a positive diagonal too; their value is
     // overwritten by the constraint afterwards.)
-    unsigned int k = 0;
-    for (const auto i : owned_s)
-      {
-        const double m_i = lumped_volume(i) / dt;
-        diagonal_e[k] += m_i;
-        diagonal_e_preconditioner[k] += m_i;
-        ++k;
-        if (!constraints_s.is_constrained(i))
-          rhs(i) += m_i * eps_m_old(i);
-      }
+    const auto volumes = owned_nodes.scalar(lumped_volume),
+               e_old   = owned_nodes.scalar(eps_m_old);
+    {
+      double *r = owned_nodes.writable_scalar(rhs);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        {
+          const double m_i = volumes[k] / dt;
+          diagonal_e[k] += m_i;
+          diagonal_e_preconditioner[k] += m_i;
+          if (!owned_nodes.hanging(k))
+            r[k] += m_i * e_old[k];
+        }
+    }
     rhs.compress(VectorOperation::add);
 
     // Compaction stiffness dP*/d eps per node and mobility eps_m/(a_mm m)
     // per node and direction, zero where the medium velocity is prescribed.
     Vector              node_stiffness(layout_s->owned_vector());
     std::vector<Vector> mobility(dim, layout_s->owned_vector());
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        {
-          const double volume = lumped_volume(i);
-          const double a_mm   = medium_diagonal(i);
-          const double h      = std::pow(volume, 1. / dim);
-          node_stiffness(i) =
-            std::min(closures::frictional_pressure_derivative(
-                       1. - eps_m(i) - sources.eps_p(i), eps_g_star),
-                     compaction_stiffness_cap * a_mm * h * h / dt);
-          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
-          for (unsigned int a = 0; a < dim; ++a)
-            if (!constraints_v.is_constrained(vd[dim + a]))
-              mobility[a](i) = std::max(double(eps_m(i)), 0.) / (a_mm * volume);
-        }
+    {
+      const auto e = owned_nodes.scalar(eps_m), ep = owned_nodes.scalar(sources.eps_p),
+                 diagonal = owned_nodes.scalar(medium_diagonal);
+      double *stiffness = owned_nodes.writable_scalar(node_stiffness);
+      std::array<double *, dim> mob;
+      for (unsigned int a = 0; a < dim; ++a)
+        mob[a] = owned_nodes.writable_scalar(mobility[a]);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        if (!owned_nodes.hanging(k))
+          {
+            const double volume = volumes[k];
+            const double a_mm   = diagonal[k];
+            const double h      = std::pow(volume, 1. / dim);
+            stiffness[k] =
+              std::min(closures::frictional_pressure_derivative(1. - e[k] - ep[k], eps_g_star),
+                       compaction_stiffness_cap * a_mm * h * h / dt);
+            for (unsigned int a = 0; a < dim; ++a)
+              if (!constraints_v.is_constrained(owned_nodes.velocity_dof(k, dim + a)))
+                mob[a][k] = std::max(e[k], 0.) / (a_mm * volume);
+          }
+    }
     node_stiffness.compress(VectorOperation::insert);
     for (auto &m : mobility)
       m.compress(VectorOperation::insert);
@@ -279,11 +289,13 @@ namespace flotsam::continuum
   double
   TwoFluidSolver<dim>::clip_and_rescale(Vector &eps) const
   {
-    double total = 0., negative = 0.;
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
+    double       total = 0., negative = 0.;
+    const auto   volumes = owned_nodes.scalar(lumped_volume);
+    double      *e       = owned_nodes.writable_scalar(eps);
+    for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+      if (!owned_nodes.hanging(k))
         {
-          const double m = lumped_volume(i) * eps(i);
+          const double m = volumes[k] * e[k];
           total += m;
           negative += std::min(m, 0.);
         }
@@ -292,8 +304,8 @@ namespace flotsam::continuum
     if (negative == 0. || total <= 0.)
       return 0.;
     const double scale = total / (total - negative);
-    for (const auto i : owned_s)
-      eps(i) = std::max(double(eps(i)), 0.) * scale;
+    for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+      e[k] = std::max(e[k], 0.) * scale;
     eps.compress(VectorOperation::insert);
     return -negative / total;
   }

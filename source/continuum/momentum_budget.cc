@@ -95,22 +95,27 @@ namespace flotsam::continuum
         }
 
     // Lumped terms, node by node (hanging nodes carry none of their own).
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        {
-          const auto  &vd  = node_velocity_dofs[relevant_s.index_within_set(i)];
-          const double V   = lumped_volume(i);
-          const double ug  = u(vd[y]), um = u(vd[dim + y]);
-          const double ug0 = u_old(vd[y]), um0 = u_old(vd[dim + y]);
-          b.momentum_change[0] -= inertia_gas(i) * V * (ug - ug0);
-          b.momentum_change[1] -= inertia_medium(i) * V * (um - um0);
-          b.interphase_drag[0] += beta_gm(i) * V * (um - ug);
-          b.interphase_drag[1] += beta_gm(i) * V * (ug - um);
-          b.particle_drag[0] += V * (particle_drag_force(vd[y]) +
-                                     sources.drag_coefficient_gas(i) * (ug0 - ug));
-          b.particle_drag[1] += V * (particle_drag_force(vd[dim + y]) +
-                                     sources.drag_coefficient_medium(i) * (um0 - um));
-        }
+    {
+      const auto volumes = owned_nodes.scalar(lumped_volume), ig = owned_nodes.scalar(inertia_gas),
+                 im = owned_nodes.scalar(inertia_medium), beta = owned_nodes.scalar(beta_gm),
+                 kg = owned_nodes.scalar(sources.drag_coefficient_gas),
+                 km = owned_nodes.scalar(sources.drag_coefficient_medium);
+      const auto u_n = owned_nodes.velocity(u), u_previous = owned_nodes.velocity(u_old),
+                 force = owned_nodes.velocity(particle_drag_force);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        if (!owned_nodes.hanging(k))
+          {
+            const double V   = volumes[k];
+            const double ug  = u_n(k, y), um = u_n(k, dim + y);
+            const double ug0 = u_previous(k, y), um0 = u_previous(k, dim + y);
+            b.momentum_change[0] -= ig[k] * V * (ug - ug0);
+            b.momentum_change[1] -= im[k] * V * (um - um0);
+            b.interphase_drag[0] += beta[k] * V * (um - ug);
+            b.interphase_drag[1] += beta[k] * V * (ug - um);
+            b.particle_drag[0] += V * (force(k, y) + kg[k] * (ug0 - ug));
+            b.particle_drag[1] += V * (force(k, dim + y) + km[k] * (um0 - um));
+          }
+    }
 
     // Johnson-Jackson shear, lumped onto the wall nodes with c_w of t^n
     // (add_johnson_jackson_friction). On the distributor it acts along the

@@ -39,29 +39,39 @@ namespace flotsam::continuum
     // appendix).
     Vector n_dg(layout_s->owned_vector()), n_dm(layout_s->owned_vector()),
       n_amm(layout_s->owned_vector());
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        {
-          const double em    = std::max(double(eps_m(i)), prm.dilute_limit);
-          const double eg    = 1. - eps_m(i) - sources.eps_p(i);
-          const double beta  = beta_gm(i);
-          const double a_gg  = inertia_gas(i) + beta + sources.drag_coefficient_gas(i);
-          const double a_mm  = inertia_medium(i) + beta + sources.drag_coefficient_medium(i);
-          const double det   = a_gg * a_mm - beta * beta;
-          // A phase whose velocity is prescribed at the node (inlet, walls)
-          // does not respond to the pressure there.
-          const auto &vd    = node_velocity_dofs[relevant_s.index_within_set(i)];
-          const auto  fixed = [&](const unsigned int first) {
-            for (unsigned int a = 0; a < dim; ++a)
-              if (!constraints_v.is_constrained(vd[first + a]) ||
-                  constraints_vh.is_constrained(vd[first + a]))
-                return false;
-            return true;
-          };
-          n_dg(i)  = fixed(0) ? 0. : (a_mm * eg + beta * em) / det;
-          n_dm(i)  = fixed(dim) ? 0. : (beta * eg + a_gg * em) / det;
-          n_amm(i) = a_mm;
-        }
+    {
+      const auto e = owned_nodes.scalar(eps_m), ep = owned_nodes.scalar(sources.eps_p),
+                 b = owned_nodes.scalar(beta_gm), ig = owned_nodes.scalar(inertia_gas),
+                 im = owned_nodes.scalar(inertia_medium),
+                 kg = owned_nodes.scalar(sources.drag_coefficient_gas),
+                 km = owned_nodes.scalar(sources.drag_coefficient_medium);
+      double *dg = owned_nodes.writable_scalar(n_dg), *dm = owned_nodes.writable_scalar(n_dm),
+             *amm = owned_nodes.writable_scalar(n_amm);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        if (!owned_nodes.hanging(k))
+          {
+            const double em   = std::max(e[k], prm.dilute_limit);
+            const double eg   = 1. - e[k] - ep[k];
+            const double beta = b[k];
+            const double a_gg = ig[k] + beta + kg[k];
+            const double a_mm = im[k] + beta + km[k];
+            const double det  = a_gg * a_mm - beta * beta;
+            // A phase whose velocity is prescribed at the node (inlet, walls)
+            // does not respond to the pressure there.
+            const auto fixed = [&](const unsigned int first) {
+              for (unsigned int a = 0; a < dim; ++a)
+                {
+                  const auto dof = owned_nodes.velocity_dof(k, first + a);
+                  if (!constraints_v.is_constrained(dof) || constraints_vh.is_constrained(dof))
+                    return false;
+                }
+              return true;
+            };
+            dg[k]  = fixed(0) ? 0. : (a_mm * eg + beta * em) / det;
+            dm[k]  = fixed(dim) ? 0. : (beta * eg + a_gg * em) / det;
+            amm[k] = a_mm;
+          }
+    }
     for (Vector *v : {&n_dg, &n_dm, &n_amm})
       {
         v->compress(VectorOperation::insert);
@@ -284,13 +294,15 @@ namespace flotsam::continuum
     grad_sum.add_to(grad, constraints_vh);
 
     Vector nodal(layout_v->owned_vector());
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        {
-          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+    {
+      const auto g      = owned_nodes.velocity(grad);
+      const auto volume = owned_nodes.scalar(lumped_volume);
+      const auto out    = owned_nodes.writable_velocity(nodal);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        if (!owned_nodes.hanging(k))
           for (unsigned int a = 0; a < dim; ++a)
-            nodal(vd[a]) = grad(vd[a]) / lumped_volume(i);
-        }
+            out(k, a) = g(k, a) / volume[k];
+    }
     nodal.compress(VectorOperation::insert);
     constraints_vh.distribute(nodal);
     Vector result(layout_v->ghosted_vector());
@@ -306,17 +318,18 @@ namespace flotsam::continuum
     const Vector grad = nodal_gradient(pressure_correction);
     Vector corrected(layout_v->owned_vector());
     assign(corrected, u);
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        {
-          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+    {
+      const auto g = owned_nodes.velocity(grad), u_n = owned_nodes.velocity(u);
+      const auto cg = owned_nodes.scalar(correction_gas), cm = owned_nodes.scalar(correction_medium);
+      const auto out = owned_nodes.writable_velocity(corrected);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        if (!owned_nodes.hanging(k))
           for (unsigned int a = 0; a < dim; ++a)
             {
-              const double g = grad(vd[a]);
-              corrected(vd[a]) = u(vd[a]) - correction_gas(i) * g;
-              corrected(vd[dim + a]) = u(vd[dim + a]) - correction_medium(i) * g;
+              out(k, a)       = u_n(k, a) - cg[k] * g(k, a);
+              out(k, dim + a) = u_n(k, dim + a) - cm[k] * g(k, a);
             }
-        }
+    }
     corrected.compress(VectorOperation::insert);
     constraints_v.distribute(corrected);
     assign(u, corrected);

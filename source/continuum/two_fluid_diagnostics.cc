@@ -155,11 +155,12 @@ namespace flotsam::continuum
     result.p_bottom_centre = value / std::max(found, 1.) - prm.outlet_pressure;
 
     double emin = 1., emax = 0.;
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
+    const auto e = owned_nodes.scalar(eps_m);
+    for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+      if (!owned_nodes.hanging(k))
         {
-          emin = std::min(emin, eps_m(i));
-          emax = std::max(emax, eps_m(i));
+          emin = std::min(emin, e[k]);
+          emax = std::max(emax, e[k]);
         }
     result.eps_m_min = Utilities::MPI::min(emin, comm);
     result.eps_m_max = Utilities::MPI::max(emax, comm);

@@ -180,6 +180,7 @@ namespace flotsam::continuum
     constraints_s.reinit(relevant_s);
     DoFTools::make_hanging_node_constraints(dof_scalar, constraints_s);
     constraints_s.close();
+    owned_nodes.reinit(owned_s, relevant_s, owned_v, relevant_v, node_velocity_dofs, constraints_s);
 
     constraints_vh.clear();
     constraints_vh.reinit(relevant_v);
@@ -490,10 +491,12 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::displaced_volume(const double dt) const
   {
     // int (eps_p - eps_p_old) dx with Q1 fields is the lumped sum.
-    double change = 0.;
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        change += lumped_volume(i) * (sources.eps_p(i) - sources.eps_p_old(i));
+    double     change  = 0.;
+    const auto volumes = owned_nodes.scalar(lumped_volume), ep = owned_nodes.scalar(sources.eps_p),
+               ep_old  = owned_nodes.scalar(sources.eps_p_old);
+    for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+      if (!owned_nodes.hanging(k))
+        change += volumes[k] * (ep[k] - ep_old[k]);
     return Utilities::MPI::sum(change, comm) * dt / source_interval(dt);
   }
 
@@ -501,10 +504,11 @@ namespace flotsam::continuum
   double
   TwoFluidSolver<dim>::particle_volume() const
   {
-    double volume = 0.;
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        volume += lumped_volume(i) * sources.eps_p(i);
+    double     volume  = 0.;
+    const auto volumes = owned_nodes.scalar(lumped_volume), ep = owned_nodes.scalar(sources.eps_p);
+    for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+      if (!owned_nodes.hanging(k))
+        volume += volumes[k] * ep[k];
     return Utilities::MPI::sum(volume, comm);
   }
 
@@ -523,19 +527,22 @@ namespace flotsam::continuum
     // momentum budget counts it: at the unconstrained nodes, with the
     // hanging ones interpolated.
     Vector impulse(layout_v->owned_vector());
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        {
-          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
+    {
+      const auto kg = owned_nodes.scalar(sources.drag_coefficient_gas),
+                 km = owned_nodes.scalar(sources.drag_coefficient_medium);
+      const auto received = owned_nodes.velocity(sources.drag_impulse),
+                 force = owned_nodes.velocity(particle_drag_force),
+                 u_n = owned_nodes.velocity(u), u_previous = owned_nodes.velocity(u_old);
+      const auto out = owned_nodes.writable_velocity(impulse);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        if (!owned_nodes.hanging(k))
           for (unsigned int a = 0; a < 2 * dim; ++a)
             {
-              const double A = a < dim ? sources.drag_coefficient_gas(i) :
-                                         sources.drag_coefficient_medium(i);
-              impulse(vd[a]) =
-                sources.drag_impulse(vd[a]) -
-                dt * (particle_drag_force(vd[a]) + A * (u_old(vd[a]) - u(vd[a])));
+              const double A = a < dim ? kg[k] : km[k];
+              out(k, a)      = received(k, a) -
+                          dt * (force(k, a) + A * (u_previous(k, a) - u_n(k, a)));
             }
-        }
+    }
     impulse.compress(VectorOperation::insert);
     constraints_vh.distribute(impulse);
     assign(sources.drag_impulse, impulse);
@@ -546,13 +553,12 @@ namespace flotsam::continuum
   TwoFluidSolver<dim>::drag_impulse_integrals() const
   {
     std::array<double, 2 * dim> sum{};
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        {
-          const auto &vd = node_velocity_dofs[relevant_s.index_within_set(i)];
-          for (unsigned int c = 0; c < 2 * dim; ++c)
-            sum[c] += lumped_volume(i) * sources.drag_impulse(vd[c]);
-        }
+    const auto volumes = owned_nodes.scalar(lumped_volume);
+    const auto impulse = owned_nodes.velocity(sources.drag_impulse);
+    for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+      if (!owned_nodes.hanging(k))
+        for (unsigned int c = 0; c < 2 * dim; ++c)
+          sum[c] += volumes[k] * impulse(k, c);
     Utilities::MPI::sum(ArrayView<const double>(sum.data(), 2 * dim), comm,
                         ArrayView<double>(sum.data(), 2 * dim));
     return sum;
@@ -595,23 +601,22 @@ namespace flotsam::continuum
   double
   TwoFluidSolver<dim>::stable_time_step(const double cfl) const
   {
-    double dt = std::numeric_limits<double>::max();
+    double        dt  = std::numeric_limits<double>::max();
+    const double *e_l = local_values(eps_m), *u_l = local_values(u);
     for (const auto &cell : dof_scalar.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           double speed = 0.;
-          for (const unsigned int v : cell->vertex_indices())
+          for (const unsigned int node : cell_scalar_lids[cell->active_cell_index()])
             {
-              const auto &vd = node_velocity_dofs[relevant_s.index_within_set(
-                cell->vertex_dof_index(v, 0))];
+              const auto &lids = node_velocity_lids[node];
               // Where there is no medium, its velocity transports nothing.
-              const bool medium_present =
-                eps_m(cell->vertex_dof_index(v, 0)) > internal::medium_presence_limit;
+              const bool medium_present = e_l[node] > internal::medium_presence_limit;
               for (unsigned int phase = 0; phase < (medium_present ? 2u : 1u); ++phase)
                 {
                   double s2 = 0.;
                   for (unsigned int a = 0; a < dim; ++a)
-                    s2 += u(vd[phase * dim + a]) * u(vd[phase * dim + a]);
+                    s2 += u_l[lids[phase * dim + a]] * u_l[lids[phase * dim + a]];
                   speed = std::max(speed, std::sqrt(s2));
                 }
             }
@@ -714,9 +719,10 @@ namespace flotsam::continuum
                     report.failure      = report.failure_kind + ": " + e.what();
                     break;
                   }
-                bool theta_finite = true;
-                for (const auto i : owned_s)
-                  theta_finite = theta_finite && std::isfinite(theta(i));
+                bool       theta_finite = true;
+                const auto th           = owned_nodes.scalar(theta);
+                for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+                  theta_finite = theta_finite && std::isfinite(th[k]);
                 if (Utilities::MPI::min(theta_finite ? 1 : 0, comm) == 0)
                   {
                     report.failure_kind = report.failure = "Theta is not finite";

@@ -11,7 +11,6 @@
 #include <deal.II/lac/trilinos_precondition.h>
 
 #include <Epetra_CrsMatrix.h>
-#include <Epetra_Vector.h>
 
 #include <flotsam/closures/drag.h>
 #include <flotsam/closures/kinetic_theory.h>
@@ -73,10 +72,13 @@ namespace flotsam::continuum
     TimerOutput::Scope t(timer, "continuum: closures");
     Vector owned(layout_s->owned_vector());
     const double eps_g_star = prm.packed_void_fraction();
-    for (const auto i : owned_s)
-      owned(i) = p_kinetic(i) +
-                 closures::frictional_pressure(1. - eps_m(i) - sources.eps_p(i),
-                                               eps_g_star);
+    {
+      const auto pk = owned_nodes.scalar(p_kinetic), e = owned_nodes.scalar(eps_m),
+                 ep = owned_nodes.scalar(sources.eps_p);
+      double *out = owned_nodes.writable_scalar(owned);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        out[k] = pk[k] + closures::frictional_pressure(1. - e[k] - ep[k], eps_g_star);
+    }
     owned.compress(VectorOperation::insert);
     constraints_s.distribute(owned);
     assign(solid_pressure, owned);
@@ -234,17 +236,28 @@ namespace flotsam::continuum
     Vector n_ag(layout_s->owned_vector()), n_am(layout_s->owned_vector()),
       n_beta(layout_s->owned_vector()), n_th(layout_s->owned_vector()),
       n_pk(layout_s->owned_vector()), n_vol(layout_s->owned_vector());
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
-        {
-          const double V = vol(i);
-          n_vol(i)  = V;
-          n_ag(i)   = a_g(i) / V;
-          n_am(i)   = a_m(i) / V;
-          n_beta(i) = drag(i) / V;
-          n_th(i)   = th(i) / V;
-          n_pk(i)   = pk(i) / V;
-        }
+    {
+      const auto vol_k = owned_nodes.scalar(vol), ag_k = owned_nodes.scalar(a_g),
+                 am_k = owned_nodes.scalar(a_m), drag_k = owned_nodes.scalar(drag),
+                 th_k = owned_nodes.scalar(th), pk_k = owned_nodes.scalar(pk);
+      double *out_vol = owned_nodes.writable_scalar(n_vol),
+             *out_ag = owned_nodes.writable_scalar(n_ag),
+             *out_am = owned_nodes.writable_scalar(n_am),
+             *out_beta = owned_nodes.writable_scalar(n_beta),
+             *out_th = owned_nodes.writable_scalar(n_th),
+             *out_pk = owned_nodes.writable_scalar(n_pk);
+      for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+        if (!owned_nodes.hanging(k))
+          {
+            const double V = vol_k[k];
+            out_vol[k]     = V;
+            out_ag[k]      = ag_k[k] / V;
+            out_am[k]      = am_k[k] / V;
+            out_beta[k]    = drag_k[k] / V;
+            out_th[k]      = th_k[k] / V;
+            out_pk[k]      = pk_k[k] / V;
+          }
+    }
     for (Vector *v : {&n_ag, &n_am, &n_beta, &n_th, &n_pk, &n_vol})
       {
         v->compress(VectorOperation::insert);
@@ -257,8 +270,9 @@ namespace flotsam::continuum
 
     assign(momentum_rhs_fixed, rhs);
     momentum_preconditioner.initialize(matrix_v);
-    momentum_diagonal = std::make_unique<Epetra_Vector>(matrix_v.trilinos_matrix().RowMap());
-    matrix_v.trilinos_matrix().ExtractDiagonalCopy(*momentum_diagonal);
+    momentum_diagonal.resize(diagonal_v.size());
+    for (unsigned int r = 0; r < diagonal_v.size(); ++r)
+      momentum_diagonal[r] = diagonal_v[r];
     return {std::move(n_th), std::move(n_pk)};
   }
 
@@ -432,24 +446,21 @@ namespace flotsam::continuum
 
     // From the diagonal the assembly left (each outer iteration anew).
     for (unsigned int r = 0; r < diagonal_v.size(); ++r)
-      diagonal_v[r] = (*momentum_diagonal)[r];
-    const auto &rows = matrix_v.trilinos_matrix().RowMap();
-    for (const auto i : owned_s)
-      if (!constraints_s.is_constrained(i))
+      diagonal_v[r] = momentum_diagonal[r];
+    const auto delta_k = owned_nodes.scalar(defect);
+    for (unsigned int k = 0; k < owned_nodes.size(); ++k)
+      if (!owned_nodes.hanging(k))
         {
-          const unsigned int k     = relevant_s.index_within_set(i);
-          const double       delta = defect(i);
+          const double delta = delta_k[k];
+          const auto  &lids  = node_velocity_lids[owned_nodes.ghosted(k)];
           for (unsigned int a = 0; a < dim; ++a)
             {
-              const types::global_dof_index dof = node_velocity_dofs[k][dim + a];
-              if (constraints_v.is_constrained(dof))
+              if (constraints_v.is_constrained(owned_nodes.velocity_dof(k, dim + a)))
                 continue;
               if (delta > 0.)
-                diagonal_v[rows.LID(static_cast<TrilinosWrappers::types::int_type>(dof))] +=
-                  delta;
+                diagonal_v[owned_nodes.owned_velocity_position(k, dim + a)] += delta;
               else
-                rhs_sum[node_velocity_lids[k][dim + a]] -=
-                  delta * u_l[node_velocity_lids[k][dim + a]];
+                rhs_sum[lids[dim + a]] -= delta * u_l[lids[dim + a]];
             }
         }
   }

@@ -20,6 +20,7 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <flotsam/continuum/owned_nodes.h>
 #include <flotsam/continuum/phase_fractions.h>
 #include <flotsam/continuum/two_fluid_parameters.h>
 #include <flotsam/core/bed_geometry.h>
@@ -49,8 +50,6 @@ namespace dealii
     class SolutionTransfer;
   }
 } // namespace dealii
-
-class Epetra_Vector;
 
 namespace dealii
 {
@@ -485,6 +484,8 @@ namespace flotsam::continuum
     // temporary per access (local_values()).
     std::vector<std::array<unsigned int, 2 * dim>>     node_velocity_lids;
     std::vector<std::array<unsigned int, (1u << dim)>> cell_scalar_lids;
+    // The same for the loops over the locally owned nodes.
+    OwnedNodes<dim> owned_nodes;
     // Per active cell, for the compaction cap of the eps_m transport.
     std::vector<double> cell_diameter;
     // The local storage of a ghosted vector, in the order of relevant_s
@@ -525,7 +526,7 @@ namespace flotsam::continuum
     Vector                                    momentum_rhs_fixed; // owned
     // The diagonal of the step's momentum matrix as assembled (the
     // continuity defect adds to it per outer iteration).
-    std::unique_ptr<Epetra_Vector>            momentum_diagonal;
+    std::vector<double>                       momentum_diagonal;
 
     // State (ghosted): the iterate and the last accepted time level.
     Vector eps_m, eps_m_old, p, p_old, u, u_old;
