@@ -191,12 +191,11 @@ namespace flotsam::continuum
       double *r = owned_nodes.writable_scalar(rhs);
       for (unsigned int k = 0; k < owned_nodes.size(); ++k)
         {
-          matrix_t.add(owned_nodes.index(k), owned_nodes.index(k), diagonal[k]);
+          diagonal_t[k] += diagonal[k];
           if (!owned_nodes.hanging(k))
             r[k] = lumped[k];
         }
     }
-    matrix_t.compress(VectorOperation::add);
     rhs.compress(VectorOperation::insert);
 
     linear_algebra::IncompleteLU ilu;

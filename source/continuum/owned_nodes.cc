@@ -11,29 +11,26 @@ namespace flotsam::continuum
   template <int dim>
   void
   OwnedNodes<dim>::reinit(
-    const IndexSet                                                   &owned_s,
-    const IndexSet                                                   &relevant_s,
-    const IndexSet                                                   &owned_v,
-    const IndexSet                                                   &relevant_v,
+    const linear_algebra::VectorLayout                               &scalars,
+    const linear_algebra::VectorLayout                               &velocities,
     const std::vector<std::array<types::global_dof_index, 2 * dim>> &node_velocity_dofs,
     const AffineConstraints<double>                                  &hanging_constraints)
   {
-    n_owned             = owned_s.n_elements();
-    n_relevant          = relevant_s.n_elements();
+    const IndexSet &owned_v = velocities.owned();
+    n_owned             = scalars.owned().n_elements();
+    n_relevant          = scalars.relevant().n_elements();
     n_owned_velocity    = owned_v.n_elements();
-    n_relevant_velocity = relevant_v.n_elements();
-    global_index.assign(owned_s.begin(), owned_s.end());
+    n_relevant_velocity = velocities.relevant().n_elements();
+    global_index.assign(scalars.owned().begin(), scalars.owned().end());
+    ghosted_position = scalars.ghosted_positions();
     is_hanging.resize(n_owned);
     velocity_dofs.resize(n_owned);
-    ghosted_position.resize(n_owned);
     velocity_owned_position.resize(n_owned);
     velocity_ghosted_position.resize(n_owned);
     for (unsigned int k = 0; k < n_owned; ++k)
       {
-        const auto i        = global_index[k];
-        ghosted_position[k] = relevant_s.index_within_set(i);
-        is_hanging[k]       = hanging_constraints.is_constrained(i);
-        velocity_dofs[k]    = node_velocity_dofs[ghosted_position[k]];
+        is_hanging[k]    = hanging_constraints.is_constrained(global_index[k]);
+        velocity_dofs[k] = node_velocity_dofs[ghosted_position[k]];
         for (unsigned int c = 0; c < n_components; ++c)
           {
             // The nodal loops write an owned node's velocities into owned
@@ -41,8 +38,9 @@ namespace flotsam::continuum
             if (!owned_v.is_element(velocity_dofs[k][c]))
               throw std::logic_error("OwnedNodes: an owned scalar node with a velocity dof "
                                      "owned by another rank");
-            velocity_owned_position[k][c]   = owned_v.index_within_set(velocity_dofs[k][c]);
-            velocity_ghosted_position[k][c] = relevant_v.index_within_set(velocity_dofs[k][c]);
+            velocity_owned_position[k][c] = owned_v.index_within_set(velocity_dofs[k][c]);
+            velocity_ghosted_position[k][c] =
+              velocities.ghosted_position(velocity_owned_position[k][c]);
           }
       }
   }
@@ -55,7 +53,7 @@ namespace flotsam::continuum
     if (length == n_owned)
       return Scalar(v.trilinos_vector()[0], nullptr);
     if (length == n_relevant)
-      return Scalar(v.trilinos_vector()[0], ghosted_position.data());
+      return Scalar(v.trilinos_vector()[0], ghosted_position);
     throw std::logic_error("OwnedNodes::scalar: a vector of another layout");
   }
 

@@ -180,7 +180,7 @@ namespace flotsam::continuum
     constraints_s.reinit(relevant_s);
     DoFTools::make_hanging_node_constraints(dof_scalar, constraints_s);
     constraints_s.close();
-    owned_nodes.reinit(owned_s, relevant_s, owned_v, relevant_v, node_velocity_dofs, constraints_s);
+    owned_nodes.reinit(*layout_s, *layout_v, node_velocity_dofs, constraints_s);
 
     constraints_vh.clear();
     constraints_vh.reinit(relevant_v);
@@ -232,7 +232,10 @@ namespace flotsam::continuum
       reinit_matrix(g, dof_scalar, constraints_s, owned_s, relevant_s, comm);
     assemble_scalar_gradient();
     if (granular_energy)
-      scatter_t.initialize(matrix_t, dof_scalar, constraints_s);
+      {
+        scatter_t.initialize(matrix_t, dof_scalar, constraints_s);
+        diagonal_t.initialize(matrix_t);
+      }
 
     // The lumped volumes int phi_i dx of the new mesh, so that the integrals
     // over nodal fields hold before the first step on it (the momentum

@@ -83,9 +83,10 @@ namespace
                                 [c] = vcell->vertex_dof_index(v, c);
         }
 
+    const flotsam::linear_algebra::VectorLayout scalars(scalar.owned, scalar.relevant, comm),
+      velocities(owned_v, relevant_v, comm);
     flotsam::continuum::OwnedNodes<dim> nodes;
-    nodes.reinit(scalar.owned, scalar.relevant, owned_v, relevant_v, node_velocity_dofs,
-                 scalar.constraints);
+    nodes.reinit(scalars, velocities, node_velocity_dofs, scalar.constraints);
     unsigned int n_hanging = 0;
     for (unsigned int k = 0; k < nodes.size(); ++k)
       n_hanging += nodes.hanging(k) ? 1 : 0;

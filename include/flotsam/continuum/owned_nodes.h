@@ -6,6 +6,8 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <flotsam/linear_algebra/vector_layout.h>
+
 #include <array>
 #include <vector>
 
@@ -33,13 +35,12 @@ namespace flotsam::continuum
     static constexpr unsigned int n_components = 2 * dim;
 
     // node_velocity_dofs: the velocity dofs of each relevant scalar node,
-    // in the order of relevant_s; hanging: the scalar hanging-node
-    // constraints.
+    // in the order of scalars.relevant(); hanging: the scalar hanging-node
+    // constraints. The scalar layout must outlive this table: the ghosted
+    // positions of the nodes are its own.
     void
-    reinit(const dealii::IndexSet                                           &owned_s,
-           const dealii::IndexSet                                           &relevant_s,
-           const dealii::IndexSet                                           &owned_v,
-           const dealii::IndexSet                                           &relevant_v,
+    reinit(const linear_algebra::VectorLayout                              &scalars,
+           const linear_algebra::VectorLayout                              &velocities,
            const std::vector<std::array<dealii::types::global_dof_index, 2 * dim>> &node_velocity_dofs,
            const dealii::AffineConstraints<double>                          &hanging);
 
@@ -99,10 +100,13 @@ namespace flotsam::continuum
       const unsigned int *position;
     };
 
-    class Velocity
+    // Velocity components of the nodes, read-only (Number = const double)
+    // or writable (Number = double).
+    template <typename Number>
+    class VelocityComponents
     {
     public:
-      double
+      Number &
       operator()(const unsigned int k, const unsigned int c) const
       {
         return data[(*position)[k][c]];
@@ -110,32 +114,15 @@ namespace flotsam::continuum
 
     private:
       friend class OwnedNodes;
-      Velocity(const double *data, const std::vector<std::array<unsigned int, 2 * dim>> *position)
+      VelocityComponents(Number *data, const std::vector<std::array<unsigned int, 2 * dim>> *position)
         : data(data)
         , position(position)
       {}
-      const double                                         *data;
+      Number                                               *data;
       const std::vector<std::array<unsigned int, 2 * dim>> *position;
     };
-
-    class WritableVelocity
-    {
-    public:
-      double &
-      operator()(const unsigned int k, const unsigned int c) const
-      {
-        return data[(*position)[k][c]];
-      }
-
-    private:
-      friend class OwnedNodes;
-      WritableVelocity(double *data, const std::vector<std::array<unsigned int, 2 * dim>> *position)
-        : data(data)
-        , position(position)
-      {}
-      double                                               *data;
-      const std::vector<std::array<unsigned int, 2 * dim>> *position;
-    };
+    using Velocity         = VelocityComponents<const double>;
+    using WritableVelocity = VelocityComponents<double>;
 
     // Read access to a scalar vector (owned or ghosted).
     Scalar
@@ -155,7 +142,7 @@ namespace flotsam::continuum
     std::vector<dealii::types::global_dof_index>                          global_index;
     std::vector<bool>                                                     is_hanging;
     std::vector<std::array<dealii::types::global_dof_index, 2 * dim>> velocity_dofs;
-    std::vector<unsigned int>                                             ghosted_position;
+    const unsigned int                                                   *ghosted_position = nullptr;
     std::vector<std::array<unsigned int, 2 * dim>> velocity_owned_position,
       velocity_ghosted_position;
   };

@@ -512,8 +512,8 @@ namespace flotsam::continuum
 
     dealii::TrilinosWrappers::SparseMatrix matrix_v, matrix_p, matrix_e, matrix_t;
     linear_algebra::CellMatrixScatter scatter_v, scatter_p, scatter_e, scatter_t;
-    // Where the lumped masses and the medium-continuity defect go in.
-    linear_algebra::DiagonalEntries diagonal_v, diagonal_e, diagonal_e_preconditioner;
+    // Where the lumped masses, sinks and the medium-continuity defect go in.
+    linear_algebra::DiagonalEntries diagonal_v, diagonal_e, diagonal_e_preconditioner, diagonal_t;
     // The eps_m solve: matrix_e is transport and mass; its preconditioner
     // adds a compact approximation of the compaction operator, which itself
     // is applied through the gradient matrices int phi_i d_a phi_j of the

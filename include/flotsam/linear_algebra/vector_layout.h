@@ -64,6 +64,18 @@ namespace flotsam::linear_algebra
     {
       return relevant_entries;
     }
+    /// Where the owned entry with local index k sits in a ghosted vector's
+    /// local storage (the order of relevant()).
+    unsigned int
+    ghosted_position(const unsigned int k) const
+    {
+      return owned_within_relevant[k];
+    }
+    const unsigned int *
+    ghosted_positions() const
+    {
+      return owned_within_relevant.data();
+    }
 
   private:
     dealii::IndexSet               owned_entries, relevant_entries;
