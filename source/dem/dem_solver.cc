@@ -11,6 +11,8 @@
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/grid_tools_cache.h>
 
+#include <deal.II/numerics/rtree.h>
+
 #include <deal.II/particles/particle_handler.h>
 
 #include <flotsam/closures/contact_law.h>
@@ -273,21 +275,32 @@ namespace flotsam::dem
   {
     synchronize_handler();
     GridTools::Cache<dim, dim> cache(tria, mapping);
+    const auto &owned_boxes = cache.get_locally_owned_cell_bounding_boxes_rtree();
     const types::particle_index first_id = handler->get_next_free_particle_index();
     std::vector<double> props(property::n_properties_with_history<dim>, 0.);
-    typename Triangulation<dim>::active_cell_iterator hint;
-    unsigned int                                      n_inserted = 0;
+    unsigned int        n_inserted = 0;
+    std::vector<std::pair<BoundingBox<dim>, typename Triangulation<dim>::active_cell_iterator>>
+      near;
     for (unsigned int k = 0; k < seeds.size(); ++k)
       {
         const auto &s = seeds[k];
         AssertThrow(s.density_class < prm.n_classes(), ExcInternalError());
-        // A point in another rank's part may lie in an artificial cell, where
-        // the search can fail: such points are simply not ours.
+        // A point outside every owned cell's bounding box is not ours; the
+        // search for it would fail only after visiting every cell (2 s of
+        // case 1's start on two ranks, doc/performance.md). A point in
+        // another rank's part may still lie in an artificial cell, where
+        // the search can fail: such points are not ours either.
+        near.clear();
+        owned_boxes.query(boost::geometry::index::intersects(s.position),
+                          std::back_inserter(near));
+        if (near.empty())
+          continue;
         std::pair<typename Triangulation<dim>::active_cell_iterator, Point<dim>>
           found;
         try
           {
-            found = GridTools::find_active_cell_around_point(cache, s.position, hint);
+            found =
+              GridTools::find_active_cell_around_point(cache, s.position, near.front().second);
           }
         catch (...)
           {
@@ -296,7 +309,6 @@ namespace flotsam::dem
         if (found.first.state() != IteratorState::valid ||
             !found.first->is_locally_owned())
           continue;
-        hint = found.first;
         ++n_inserted;
         std::fill(props.begin(), props.end(), 0.);
         props[property::diameter]      = prm.diameter;
