@@ -17,6 +17,7 @@
 #include <flotsam/continuum/manufactured_solution.h>
 #include <flotsam/continuum/two_fluid_solver.h>
 #include <flotsam/core/input_error.h>
+#include <flotsam/io/cell_records.h>
 
 #include "discrete_operators.h"
 
@@ -58,7 +59,9 @@ namespace flotsam::continuum
                 grad[0].norm() * std::pow(cell->diameter(), 1. + 0.5 * dim);
             }
       }
-    auto &t = const_cast<parallel::distributed::Triangulation<dim, dim> &>(tria);
+    // Adaptive runs are on p4est's meshes (geometry/partition = curve).
+    auto &t = dynamic_cast<parallel::distributed::Triangulation<dim, dim> &>(
+      const_cast<parallel::DistributedTriangulationBase<dim, dim> &>(tria));
     parallel::distributed::GridRefinement::refine_and_coarsen_fixed_fraction(
       t, indicator, refine_fraction, coarsen_fraction);
     for (const auto &cell : tria.active_cell_iterators())
@@ -172,17 +175,56 @@ namespace flotsam::continuum
     return defect;
   }
 
+  // The state and the sources a checkpoint holds, in the order
+  // resume_from_checkpoint() reads them.
+  template <int dim>
+  std::pair<std::vector<typename TwoFluidSolver<dim>::Vector *>,
+            std::vector<typename TwoFluidSolver<dim>::Vector *>>
+  TwoFluidSolver<dim>::checkpointed_vectors()
+  {
+    return {{&eps_m, &p, &theta, &p_kinetic, &sources.eps_p, &sources.eps_p_old,
+             &sources.drag_coefficient_gas, &sources.drag_coefficient_medium},
+            {&u, &sources.drag_impulse}};
+  }
+
   template <int dim>
   void
-  TwoFluidSolver<dim>::prepare_for_checkpoint()
+  TwoFluidSolver<dim>::prepare_for_checkpoint(const std::string &records)
   {
-    transfer_s = std::make_unique<Transfer>(dof_scalar);
-    transfer_v = std::make_unique<Transfer>(dof_velocity);
-    transfer_s->prepare_for_serialization(std::vector<const Vector *>{
-      &eps_m, &p, &theta, &p_kinetic, &sources.eps_p, &sources.eps_p_old,
-      &sources.drag_coefficient_gas, &sources.drag_coefficient_medium});
-    transfer_v->prepare_for_serialization(
-      std::vector<const Vector *>{&u, &sources.drag_impulse});
+    const auto [scalars, velocities] = checkpointed_vectors();
+    if (io::mesh_carries_checkpoint_data(tria))
+      {
+        transfer_s = std::make_unique<Transfer>(dof_scalar);
+        transfer_v = std::make_unique<Transfer>(dof_velocity);
+        transfer_s->prepare_for_serialization(
+          std::vector<const Vector *>(scalars.begin(), scalars.end()));
+        transfer_v->prepare_for_serialization(
+          std::vector<const Vector *>(velocities.begin(), velocities.end()));
+        return;
+      }
+    // A cell's nodal values of each vector, scalars first, as a
+    // SolutionTransfer would pack them.
+    dealii::Vector<double> values_s(fe_scalar.n_dofs_per_cell());
+    dealii::Vector<double> values_v(fe_velocity.n_dofs_per_cell());
+    io::write_cell_records<dim>(records, tria, [&](const auto &cell) {
+      const typename DoFHandler<dim>::active_cell_iterator scell(&tria, cell->level(),
+                                                                 cell->index(), &dof_scalar);
+      const typename DoFHandler<dim>::active_cell_iterator vcell(&tria, cell->level(),
+                                                                 cell->index(), &dof_velocity);
+      std::vector<double> packed;
+      for (const Vector *x : scalars)
+        {
+          scell->get_dof_values(*x, values_s);
+          packed.insert(packed.end(), values_s.begin(), values_s.end());
+        }
+      for (const Vector *x : velocities)
+        {
+          vcell->get_dof_values(*x, values_v);
+          packed.insert(packed.end(), values_v.begin(), values_v.end());
+        }
+      const char *bytes = reinterpret_cast<const char *>(packed.data());
+      return std::vector<char>(bytes, bytes + packed.size() * sizeof(double));
+    });
   }
 
   template <int dim>
@@ -195,18 +237,51 @@ namespace flotsam::continuum
 
   template <int dim>
   void
-  TwoFluidSolver<dim>::resume_from_checkpoint()
+  TwoFluidSolver<dim>::resume_from_checkpoint(const std::string &records)
   {
     std::vector<Vector> s(8, layout_s->owned_vector());
     std::vector<Vector> v(2, layout_v->owned_vector());
-    std::vector<Vector *> scalars, velocities;
-    for (auto &x : s)
-      scalars.push_back(&x);
-    for (auto &x : v)
-      velocities.push_back(&x);
-    // In the order of prepare_for_checkpoint(), after the DEM's particles.
-    Transfer(dof_scalar).deserialize(scalars);
-    Transfer(dof_velocity).deserialize(velocities);
+    if (io::mesh_carries_checkpoint_data(tria))
+      {
+        std::vector<Vector *> scalars, velocities;
+        for (auto &x : s)
+          scalars.push_back(&x);
+        for (auto &x : v)
+          velocities.push_back(&x);
+        // In the order of prepare_for_checkpoint(), after the DEM's particles.
+        Transfer(dof_scalar).deserialize(scalars);
+        Transfer(dof_velocity).deserialize(velocities);
+      }
+    else
+      {
+        const unsigned int n_s = fe_scalar.n_dofs_per_cell();
+        const unsigned int n_v = fe_velocity.n_dofs_per_cell();
+        std::vector<types::global_dof_index> dofs_s(n_s), dofs_v(n_v);
+        io::read_cell_records<dim>(records, tria, [&](const auto &cell, const auto &bytes) {
+          if (bytes.size() != (s.size() * n_s + v.size() * n_v) * sizeof(double))
+            throw RunError("the checkpoint's fields are of another finite element");
+          const typename DoFHandler<dim>::active_cell_iterator scell(
+            &tria, cell->level(), cell->index(), &dof_scalar);
+          const typename DoFHandler<dim>::active_cell_iterator vcell(
+            &tria, cell->level(), cell->index(), &dof_velocity);
+          scell->get_dof_indices(dofs_s);
+          vcell->get_dof_indices(dofs_v);
+          const double *value = reinterpret_cast<const double *>(bytes.data());
+          // Nodes shared with other ranks' cells: their owner sets them.
+          for (auto &x : s)
+            for (unsigned int i = 0; i < n_s; ++i, ++value)
+              if (x.in_local_range(dofs_s[i]))
+                x[dofs_s[i]] = *value;
+          for (auto &x : v)
+            for (unsigned int i = 0; i < n_v; ++i, ++value)
+              if (x.in_local_range(dofs_v[i]))
+                x[dofs_v[i]] = *value;
+        });
+        for (auto &x : s)
+          x.compress(VectorOperation::insert);
+        for (auto &x : v)
+          x.compress(VectorOperation::insert);
+      }
     // The values come back as they were saved, constrained nodes included:
     // the inlet's gas velocity, say, is a constraint of the step to come,
     // not of the state that was saved.

@@ -34,7 +34,7 @@ namespace flotsam::continuum
 
   template <int dim>
   TwoFluidSolver<dim>::TwoFluidSolver(
-    const parallel::distributed::Triangulation<dim, dim> &tria,
+    const parallel::DistributedTriangulationBase<dim, dim> &tria,
     const Mapping<dim>                                   &mapping,
     const TwoFluidParameters                             &parameters,
     const BedGeometry                                    &geometry,
@@ -306,7 +306,8 @@ namespace flotsam::continuum
           for (const unsigned int f : cell->face_indices())
             {
               const auto face = cell->face(f);
-              if (!face->at_boundary() || face->boundary_id() == boundary_id::outlet)
+              if (!face->at_boundary() || face->boundary_id() == boundary_id::outlet ||
+                  face->boundary_id() == boundary_id::ghost_layer_edge)
                 continue;
               const bool inlet = face->boundary_id() == boundary_id::inlet;
               if (inlet != inlet_pass)

@@ -1,6 +1,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
+#include <deal.II/distributed/fully_distributed_tria.h>
 #include <deal.II/distributed/tria.h>
 
 #include <deal.II/grid/grid_generator.h>
@@ -11,6 +12,7 @@
 #include <flotsam/core/input_error.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 namespace flotsam
@@ -47,6 +49,16 @@ namespace flotsam
                       "adaptive refinement, and on several MPI ranks only "
                       "while the refined cells stay larger than the DEM "
                       "contact range [-].");
+    prm.declare_entry("partition", "curve", Patterns::Selection("curve|strips"),
+                      "How the mesh is shared among MPI ranks: 'curve' along "
+                      "p4est's space-filling curve, which cuts the bed along its "
+                      "height (the bottom rank holds the bed and the particles, "
+                      "the top one the freeboard); 'strips' in vertical strips "
+                      "of equal width, each rank with its share of the bed, "
+                      "the freeboard and the particles (faster on two or more "
+                      "ranks; not with adaptive refinement; a checkpoint "
+                      "resumes on the number of ranks that wrote it). The "
+                      "same on one rank.");
     prm.leave_subsection();
 
     prm.enter_subsection("medium");
@@ -65,6 +77,7 @@ namespace flotsam
     depth     = prm.get_double("depth");
     mesh_file = prm.get("mesh file");
     distributor_refinement = prm.get_integer("distributor refinement");
+    partition = prm.get("partition") == "strips" ? Partition::strips : Partition::curve;
     const auto c = Utilities::string_to_int(
       Utilities::split_string_list(prm.get("cells")));
     prm.leave_subsection();
@@ -125,9 +138,52 @@ namespace flotsam
   }
 
   template <int dim>
+  std::unique_ptr<parallel::DistributedTriangulationBase<dim, dim>>
+  BedGeometry::make_triangulation(MPI_Comm comm) const
+  {
+    if (partition == Partition::curve)
+      {
+        auto tria = std::make_unique<parallel::distributed::Triangulation<dim, dim>>(comm);
+        create_mesh(*tria);
+        return tria;
+      }
+    // Every rank builds the whole mesh and keeps its strip with one ghost
+    // layer around it.
+    Triangulation<dim, dim> whole(Triangulation<dim, dim>::limit_level_difference_at_vertices);
+    create_mesh(whole);
+    refine_along_distributor(whole);
+    const double w = width;
+    auto tria = std::make_unique<parallel::fullydistributed::Triangulation<dim, dim>>(comm);
+    tria->set_partitioner(
+      [w](Triangulation<dim, dim> &t, const unsigned int n_ranks) {
+        for (const auto &cell : t.active_cell_iterators())
+          cell->set_subdomain_id(std::min<unsigned int>(
+            n_ranks - 1,
+            static_cast<unsigned int>(std::floor(cell->center()[0] / w * n_ranks))));
+      },
+      TriangulationDescription::Settings::default_setting);
+    tria->copy_triangulation(whole);
+    // The ghost layer's outer faces have no neighbour in the rank's part of
+    // the mesh and so count as boundary faces, with the default id 0 (a
+    // wall's); the bed's own boundary lies on the planes of its box.
+    const auto on_box = [&](const Point<dim> &x) {
+      for (unsigned int d = 0; d < dim; ++d)
+        if (std::abs(x[d]) < 1e-9 * extent<dim>(d) ||
+            std::abs(x[d] - extent<dim>(d)) < 1e-9 * extent<dim>(d))
+          return true;
+      return false;
+    };
+    for (const auto &cell : tria->active_cell_iterators())
+      if (cell->is_ghost())
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary() && !on_box(face->center()))
+            face->set_boundary_id(boundary_id::ghost_layer_edge);
+    return tria;
+  }
+
+  template <int dim>
   void
-  BedGeometry::create_mesh(
-    parallel::distributed::Triangulation<dim, dim> &tria) const
+  BedGeometry::create_mesh(Triangulation<dim, dim> &tria) const
   {
     Point<dim> upper;
     for (unsigned int d = 0; d < dim; ++d)
@@ -193,8 +249,7 @@ namespace flotsam
 
   template <int dim>
   void
-  BedGeometry::refine_along_distributor(
-    parallel::distributed::Triangulation<dim, dim> &tria) const
+  BedGeometry::refine_along_distributor(Triangulation<dim, dim> &tria) const
   {
     for (unsigned int level = 0; level < distributor_refinement; ++level)
       {
@@ -208,7 +263,7 @@ namespace flotsam
   template <int dim>
   unsigned int
   BedGeometry::distributor_level(
-    const parallel::distributed::Triangulation<dim, dim> &tria)
+    const parallel::DistributedTriangulationBase<dim, dim> &tria)
   {
     unsigned int deepest = 0;
     for (const auto &cell : tria.active_cell_iterators())
@@ -221,22 +276,20 @@ namespace flotsam
   BedGeometry::extent<2>(unsigned int) const;
   template double
   BedGeometry::extent<3>(unsigned int) const;
+  template std::unique_ptr<parallel::DistributedTriangulationBase<2, 2>>
+  BedGeometry::make_triangulation<2>(MPI_Comm) const;
+  template std::unique_ptr<parallel::DistributedTriangulationBase<3, 3>>
+  BedGeometry::make_triangulation<3>(MPI_Comm) const;
   template void
-  BedGeometry::create_mesh<2>(
-    parallel::distributed::Triangulation<2, 2> &) const;
+  BedGeometry::create_mesh<2>(Triangulation<2, 2> &) const;
   template void
-  BedGeometry::create_mesh<3>(
-    parallel::distributed::Triangulation<3, 3> &) const;
+  BedGeometry::create_mesh<3>(Triangulation<3, 3> &) const;
   template void
-  BedGeometry::refine_along_distributor<2>(
-    parallel::distributed::Triangulation<2, 2> &) const;
+  BedGeometry::refine_along_distributor<2>(Triangulation<2, 2> &) const;
   template void
-  BedGeometry::refine_along_distributor<3>(
-    parallel::distributed::Triangulation<3, 3> &) const;
+  BedGeometry::refine_along_distributor<3>(Triangulation<3, 3> &) const;
   template unsigned int
-  BedGeometry::distributor_level<2>(
-    const parallel::distributed::Triangulation<2, 2> &);
+  BedGeometry::distributor_level<2>(const parallel::DistributedTriangulationBase<2, 2> &);
   template unsigned int
-  BedGeometry::distributor_level<3>(
-    const parallel::distributed::Triangulation<3, 3> &);
+  BedGeometry::distributor_level<3>(const parallel::DistributedTriangulationBase<3, 3> &);
 } // namespace flotsam

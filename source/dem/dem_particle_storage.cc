@@ -8,11 +8,13 @@
 #include <deal.II/distributed/tria.h>
 
 #include <deal.II/particles/particle_handler.h>
+#include <deal.II/particles/property_pool.h>
 
 #include <flotsam/core/bed_geometry.h>
 #include <flotsam/core/input_error.h>
 #include <flotsam/dem/dem_solver.h>
 #include <flotsam/dem/particle_property.h>
+#include <flotsam/io/cell_records.h>
 
 #include <algorithm>
 #include <map>
@@ -244,14 +246,28 @@ namespace flotsam::dem
 
   template <int dim>
   void
-  DEMSolver<dim>::prepare_for_checkpoint()
+  DEMSolver<dim>::prepare_for_checkpoint(const std::string &records)
   {
     prepare_for_mesh_change();
     // The checkpoint holds the sum over the ranks; rank 0 carries it on.
     const unsigned int overflows = n_history_overflows();
     history_overflow_count =
       Utilities::MPI::this_mpi_process(tria.get_communicator()) == 0 ? overflows : 0;
-    handler->prepare_for_serialization();
+    if (io::mesh_carries_checkpoint_data(tria))
+      handler->prepare_for_serialization();
+    else
+      // As deal.II packs them for the mesh's data: the particles of a cell
+      // one after the other, in the handler's order.
+      io::write_cell_records<dim>(records, tria, [&](const auto &cell) {
+        std::vector<char> bytes;
+        for (const auto &particle : handler->particles_in_cell(cell))
+          {
+            const std::size_t end = bytes.size();
+            bytes.resize(end + particle.serialized_size_in_bytes());
+            particle.write_particle_data_to_memory(bytes.data() + end);
+          }
+        return bytes;
+      });
   }
 
   template <int dim>
@@ -263,11 +279,22 @@ namespace flotsam::dem
 
   template <int dim>
   void
-  DEMSolver<dim>::resume_from_checkpoint()
+  DEMSolver<dim>::resume_from_checkpoint(const std::string &records)
   {
     if (Utilities::MPI::this_mpi_process(tria.get_communicator()) != 0)
       history_overflow_count = 0;
-    handler->deserialize();
+    if (io::mesh_carries_checkpoint_data(tria))
+      handler->deserialize();
+    else
+      {
+        Particles::PropertyPool<dim, dim> read(handler->n_properties_per_particle());
+        io::read_cell_records<dim>(records, tria, [&](const auto &cell, const auto &bytes) {
+          const void *data = bytes.data();
+          while (data < bytes.data() + bytes.size())
+            handler->insert_particle(Particles::Particle<dim, dim>(data, &read), cell);
+        });
+        handler->update_cached_numbers();
+      }
     handler_in_sync = true;
     // The lists of the checkpoint's run, rebuilt: not a build of this run
     // (the count is in the checkpoint, which must be the uninterrupted run's).
@@ -424,9 +451,9 @@ namespace flotsam::dem
   template void DEMSolver<2>::load_arrays_from_handler();
   template void DEMSolver<2>::update_cell_association();
   template void DEMSolver<2>::prepare_for_mesh_change();
-  template void DEMSolver<2>::prepare_for_checkpoint();
+  template void DEMSolver<2>::prepare_for_checkpoint(const std::string &);
   template void DEMSolver<2>::continue_after_checkpoint();
-  template void DEMSolver<2>::resume_from_checkpoint();
+  template void DEMSolver<2>::resume_from_checkpoint(const std::string &);
   template void DEMSolver<2>::sort_into_cells();
   template void DEMSolver<2>::reinit_after_mesh_change();
   template void DEMSolver<2>::exchange_ghosts();
@@ -436,9 +463,9 @@ namespace flotsam::dem
   template void DEMSolver<3>::load_arrays_from_handler();
   template void DEMSolver<3>::update_cell_association();
   template void DEMSolver<3>::prepare_for_mesh_change();
-  template void DEMSolver<3>::prepare_for_checkpoint();
+  template void DEMSolver<3>::prepare_for_checkpoint(const std::string &);
   template void DEMSolver<3>::continue_after_checkpoint();
-  template void DEMSolver<3>::resume_from_checkpoint();
+  template void DEMSolver<3>::resume_from_checkpoint(const std::string &);
   template void DEMSolver<3>::sort_into_cells();
   template void DEMSolver<3>::reinit_after_mesh_change();
   template void DEMSolver<3>::exchange_ghosts();

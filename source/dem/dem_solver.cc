@@ -95,7 +95,7 @@ namespace flotsam::dem
 
   template <int dim>
   DEMSolver<dim>::DEMSolver(
-    const parallel::distributed::Triangulation<dim, dim> &tria,
+    const parallel::DistributedTriangulationBase<dim, dim> &tria,
     const Mapping<dim, dim>                              &mapping,
     const BedGeometry                                    &geometry,
     const DEMParameters                                  &parameters,

@@ -324,7 +324,7 @@ namespace flotsam::io
   void
   SnapshotWriter<dim>::write(
     const double                                          time,
-    const parallel::distributed::Triangulation<dim, dim> &tria,
+    const parallel::DistributedTriangulationBase<dim, dim> &tria,
     const Particles::ParticleHandler<dim, dim>           &particles,
     const FieldHook                                      &add_fields,
     const ParticleForceHook                              &fluid_forces)
@@ -338,7 +338,7 @@ namespace flotsam::io
   void
   SnapshotWriter<dim>::write_fields(
     const double                                          time,
-    const parallel::distributed::Triangulation<dim, dim> &tria,
+    const parallel::DistributedTriangulationBase<dim, dim> &tria,
     const Particles::ParticleHandler<dim, dim>           &particles,
     const FieldHook                                      &add_fields)
   {
@@ -459,7 +459,7 @@ namespace flotsam::io
   void
   SnapshotWriter<dim>::write_particles(
     const double                                          time,
-    const parallel::distributed::Triangulation<dim, dim> &tria,
+    const parallel::DistributedTriangulationBase<dim, dim> &tria,
     const Particles::ParticleHandler<dim, dim>           &particles,
     const ParticleForceHook                              &fluid_forces)
   {

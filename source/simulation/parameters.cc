@@ -33,5 +33,11 @@ namespace flotsam
                        "cannot be combined with adaptive refinement yet (set "
                        "'adaptive refinement/enabled = false' or the "
                        "distributor refinement to 0)");
+    // deal.II 9.4 refines only meshes that p4est shares.
+    if (adaptation.enabled && geometry.partition == BedGeometry::Partition::strips)
+      throw InputError("geometry/partition",
+                       "'strips' cannot be combined with adaptive refinement (set "
+                       "'adaptive refinement/enabled = false' or the partition to "
+                       "'curve')");
   }
 } // namespace flotsam

@@ -67,11 +67,12 @@ namespace flotsam::simulation_internal
   // written before the number existed read as format 0.
   // Format 2 added the separation statistics, format 3 the record of the
   // mesh adaptations, format 4 the step cap after a rejection, format 5
-  // the coupling kernel's radius (chosen by the particles' cells); formats
-  // 1 to 4 are still read, with the missing statistics starting empty, no
+  // the coupling kernel's radius (chosen by the particles' cells), format 6
+  // the strip partition (its data in cell records, no saved mesh); formats
+  // 1 to 5 are still read, with the missing statistics starting empty, no
   // cap in force and the widest kernel (the rule of their time) at the
   // resume.
-  constexpr unsigned int checkpoint_format = 5;
+  constexpr unsigned int checkpoint_format = 6;
   constexpr unsigned int checkpoint_format_without_separation = 1;
 
   // What a resumed run must agree with; also for the user to read.
@@ -82,6 +83,8 @@ namespace flotsam::simulation_internal
     unsigned int format = 0;
     // Of a structured mesh, per coordinate direction (0: not recorded).
     std::array<unsigned int, 3> cells{{0, 0, 0}};
+    bool                        strips = false; // geometry/partition
+    unsigned int                ranks  = 0;     // that wrote it
 
     void
     write(const std::filesystem::path &file, const double time,
@@ -98,7 +101,8 @@ namespace flotsam::simulation_internal
           << "time " << time << "\n"
           << "step " << step << "\n"
           << "particles " << n_particles << "\n"
-          << "ranks " << n_ranks << "\n";
+          << "ranks " << n_ranks << "\n"
+          << "strips " << strips << "\n";
     }
 
     static CheckpointSummary
@@ -116,6 +120,10 @@ namespace flotsam::simulation_internal
             s.coarse_cells = value;
           else if (key == "format")
             s.format = value;
+          else if (key == "ranks")
+            s.ranks = value;
+          else if (key == "strips")
+            s.strips = value != 0.;
           else if (key.rfind("cells_", 0) == 0 && key.size() == 7 && key[6] >= 'x' &&
                    key[6] <= 'z')
             s.cells[key[6] - 'x'] = value;

@@ -92,7 +92,8 @@ namespace flotsam
             pcout,
             prm.control.timer_summary ? TimerOutput::summary : TimerOutput::never,
             TimerOutput::wall_times)
-    , tria(comm)
+    , mesh(prm.geometry.template make_triangulation<dim>(comm))
+    , tria(*mesh)
     , mapping(1)
   {}
 
@@ -118,12 +119,12 @@ namespace flotsam
               << DEAL_II_PACKAGE_VERSION << ", " << Utilities::MPI::n_mpi_processes(comm)
               << " MPI rank(s), " << date << std::endl;
       }
-    prm.geometry.create_mesh(tria);
     if (prm.control.resume)
       load_checkpoint_mesh();
     else if (prm.adaptation.enabled && prm.fluid.enabled)
-      refine_initial_mesh_at_bed_surface(tria, prm.fluid.static_bed_height, prm.adaptation);
-    else
+      refine_initial_mesh_at_bed_surface(p4est_mesh(), prm.fluid.static_bed_height,
+                                         prm.adaptation);
+    else if (prm.geometry.partition == BedGeometry::Partition::curve)
       prm.geometry.refine_along_distributor(tria);
     dem = std::make_unique<dem::DEMSolver<dim>>(
       tria, mapping, prm.geometry, prm.particles,
@@ -183,7 +184,7 @@ namespace flotsam
       {
         dem->insert_random_particles(clearance);
         if (continuum && prm.adaptation.enabled && prm.adaptation.refine_around_particles)
-          refine_around_particles_before_run(tria, *dem, *continuum, prm.adaptation);
+          refine_around_particles_before_run(p4est_mesh(), *dem, *continuum, prm.adaptation);
         if (coupling)
           coupling->reinit(*dem);
       }

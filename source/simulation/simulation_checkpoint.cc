@@ -11,6 +11,7 @@
 #include <boost/serialization/vector.hpp>
 
 #include <flotsam/core/input_error.h>
+#include <flotsam/io/cell_records.h>
 #include <flotsam/simulation/simulation.h>
 
 #include "run_helpers.h"
@@ -66,10 +67,11 @@ namespace flotsam
     MPI_Barrier(comm);
 
     // The order of the attached data is the order of resume_from_checkpoint().
-    dem->prepare_for_checkpoint();
+    dem->prepare_for_checkpoint((fresh / "particles").string());
     if (continuum)
-      continuum->prepare_for_checkpoint();
-    tria.save((fresh / "mesh").string());
+      continuum->prepare_for_checkpoint((fresh / "fields").string());
+    if (io::mesh_carries_checkpoint_data(tria))
+      tria.save((fresh / "mesh").string());
     if (continuum)
       continuum->checkpoint_written();
     dem->continue_after_checkpoint();
@@ -96,10 +98,11 @@ namespace flotsam
         if (written)
           {
             // Written last: it marks the new checkpoint complete.
-            CheckpointSummary{dim, tria.n_cells(0), checkpoint_format,
+            CheckpointSummary{dim, tria.n_global_coarse_cells(), checkpoint_format,
                               prm.geometry.mesh_file.empty() ?
                                 prm.geometry.cells :
-                                std::array<unsigned int, 3>{{0, 0, 0}}}
+                                std::array<unsigned int, 3>{{0, 0, 0}},
+                              prm.geometry.partition == BedGeometry::Partition::strips}
               .write(
               fresh / "summary.txt", time, step_number, n_particles,
               Utilities::MPI::n_mpi_processes(comm));
@@ -169,13 +172,13 @@ namespace flotsam
                          std::to_string(checkpoint_format) +
                          " only (it was written by another version; start the run "
                          "again or resume it with that version)");
-    if (saved.dimension != dim || saved.coarse_cells != tria.n_cells(0))
+    if (saved.dimension != dim || saved.coarse_cells != tria.n_global_coarse_cells())
       throw InputError("simulation/resume",
                        "the checkpoint in '" + dir.string() + "' is of a " +
                          std::to_string(saved.dimension) + "D mesh of " +
                          std::to_string(saved.coarse_cells) +
                          " coarse cells; this input makes a " + std::to_string(dim) +
-                         "D one of " + std::to_string(tria.n_cells(0)));
+                         "D one of " + std::to_string(tria.n_global_coarse_cells()));
     const bool recorded = saved.cells[0] > 0 && prm.geometry.mesh_file.empty();
     if (recorded && saved.cells != prm.geometry.cells)
       throw InputError("geometry/cells",
@@ -185,7 +188,23 @@ namespace flotsam
                          (dim == 3 ? " x " + std::to_string(saved.cells[1]) : "") +
                          " cells (width, height" + (dim == 3 ? ", depth" : "") +
                          "); this input makes another");
-    tria.load((dir / "mesh").string());
+    const bool         strips  = prm.geometry.partition == BedGeometry::Partition::strips;
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    if (saved.strips != strips)
+      throw InputError("geometry/partition",
+                       "the checkpoint in '" + dir.string() + "' was written with partition = " +
+                         (saved.strips ? "strips" : "curve") + "; this input asks for " +
+                         (strips ? "strips" : "curve"));
+    // A strip mesh is built again from the input; its cell records are
+    // those of the writer's strips.
+    if (strips && saved.ranks != n_ranks)
+      throw InputError("geometry/partition",
+                       "the checkpoint in '" + dir.string() + "' was written on " +
+                         std::to_string(saved.ranks) + " MPI rank(s) with partition = "
+                         "strips, which resumes on as many only; this run has " +
+                         std::to_string(n_ranks));
+    if (!strips)
+      tria.load((dir / "mesh").string());
     if (!prm.adaptation.enabled &&
         BedGeometry::distributor_level(tria) != prm.geometry.distributor_refinement)
       throw InputError("geometry/distributor refinement",
@@ -218,9 +237,9 @@ namespace flotsam
     // A checkpoint from before the record (2026-12-18) has none: the
     // record then starts at the resume.
     run_parts = io::read_run_parts((dir / "run_parts.csv").string());
-    dem->resume_from_checkpoint();
+    dem->resume_from_checkpoint((dir / "particles").string());
     if (continuum)
-      continuum->resume_from_checkpoint();
+      continuum->resume_from_checkpoint((dir / "fields").string());
     if (time >= prm.control.end_time * (1. - 1e-12))
       throw InputError("simulation/end time",
                        "the checkpoint is at t = " + std::to_string(time) +

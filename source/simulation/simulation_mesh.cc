@@ -33,7 +33,7 @@ namespace flotsam
     const double volume_before = coupling ? continuum->particle_volume() : 0.;
     const auto   transit_before =
       coupling ? continuum->vertical_drag_in_transit() : std::array<double, 2>{};
-    const MeshChange change = adapt_mesh(tria, *dem, continuum.get(), a);
+    const MeshChange change = adapt_mesh(p4est_mesh(), *dem, continuum.get(), a);
     if (coupling)
       coupling->redeposit_after_mesh_change(*dem, continuum->particle_sources());
 
@@ -76,6 +76,14 @@ namespace flotsam
          {"medium_drag_in_transit", transit[1]},
          {"kernel_radius", coupling ? coupling->kernel_radius() : 0.}});
     });
+  }
+
+  template <int dim>
+  parallel::distributed::Triangulation<dim, dim> &
+  Simulation<dim>::p4est_mesh()
+  {
+    // Parameters::parse_parameters() refuses adaptation with strips.
+    return dynamic_cast<parallel::distributed::Triangulation<dim, dim> &>(tria);
   }
 
   template class Simulation<2>;

@@ -30,6 +30,7 @@
 #include <flotsam/simulation/simulation.h>
 
 #include "../coupling/coupling_test_tools.h"
+#include "app_test_tools.h"
 
 #include <cmath>
 #include <filesystem>
@@ -38,77 +39,6 @@
 
 namespace
 {
-  const std::string demo_bed = R"(
-    subsection simulation
-      set dimension            = 2
-      set output interval      = 0.1
-      set diagnostics interval = 0.01
-      set progress interval    = 0
-      set overwrite output     = true
-      set timer summary        = false
-    end
-    subsection time stepping
-      set initial time step       = 1e-4
-      set minimum time step       = 1e-7
-      set maximum time step       = 1e-3
-      set cfl                     = 0.3
-      set retry fraction           = 0.7
-      set step cap after rejection = 0.8
-      set dem steps per collision = 20
-    end
-    subsection geometry
-      set width  = 0.5
-      set height = 0.8
-      set cells  = 25, 40
-    end
-    subsection gas
-      set density                    = 1.205
-      set viscosity                  = 1.8e-5
-      set inlet superficial velocity = 0.1
-      set outlet pressure            = 0
-    end
-    subsection medium
-      set diameter                     = 2e-4
-      set density                      = 4200
-      set initial bed height           = 0.3
-      set initial volume fraction      = 0.6
-      set packed volume fraction       = 0.6
-      set restitution coefficient      = 0.9
-      set angle of internal friction   = 30
-      set granular temperature model   = pde
-      set drag model                   = gidaspow
-      set wall model                   = johnson jackson
-      set specularity coefficient      = 0.05
-      set wall restitution coefficient = 0.2
-    end
-    subsection continuum
-      set linear solver tolerance = 1e-7
-    end
-    subsection particles
-      set diameter                   = 0.0067
-      set densities                  = 1400, 1700, 2000, 2300, 2700
-      set number per density         = 100
-      set random seed                = 1
-      set slab thickness             = 0
-      set normal stiffness           = 1e5
-      set tangential stiffness ratio = 0.2857142857
-      set restitution coefficient    = 0.9
-      set tangential damping ratio   = 0.5
-      set friction coefficient       = 0
-    end
-    subsection coupling
-      set enabled                       = true
-      set kernel radius                 = 2.5
-      set restitution coefficient       = 0.9
-      set friction coefficient          = 0.1
-      set segregation slope coefficient = 0
-    end
-    subsection diagnostics
-      set averaging start = 0.05
-      set averaging end   = 0.2
-    end
-  )";
-
   void
   run(const std::string &directory,
       const double       end_time,
@@ -117,7 +47,7 @@ namespace
   {
     dealii::ParameterHandler handler;
     flotsam::Parameters::declare_parameters(handler);
-    handler.parse_input_from_string(demo_bed + R"(
+    handler.parse_input_from_string(test::demo_bubbling_bed + R"(
       subsection simulation
         set output directory = )" + directory + R"(
         set end time         = )" + std::to_string(end_time) + R"(
@@ -130,13 +60,6 @@ namespace
     auto              *terminal = std::cout.rdbuf(log.rdbuf());
     flotsam::run_simulation(prm, false);
     std::cout.rdbuf(terminal);
-  }
-
-  std::string
-  contents(const std::filesystem::path &file)
-  {
-    std::ifstream in(file, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
 } // namespace
 
@@ -152,7 +75,7 @@ main(int argc, char **argv)
   const std::filesystem::path whole("bitwise-whole"), parts("bitwise-parts"),
     plain("bitwise-plain");
   const auto same = [](const std::filesystem::path &a, const std::filesystem::path &b) {
-    const std::string x = contents(a), y = contents(b);
+    const std::string x = test::file_contents(a), y = test::file_contents(b);
     return !x.empty() && x == y ? 1. : 0.;
   };
   for (const std::string file :

@@ -145,7 +145,7 @@ namespace flotsam::continuum
     using Vector = dealii::TrilinosWrappers::MPI::Vector;
     static constexpr unsigned int n_velocity_components = 2 * dim;
 
-    TwoFluidSolver(const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+    TwoFluidSolver(const dealii::parallel::DistributedTriangulationBase<dim, dim> &tria,
                    const dealii::Mapping<dim>     &mapping,
                    const TwoFluidParameters       &parameters,
                    const BedGeometry              &geometry,
@@ -234,16 +234,18 @@ namespace flotsam::continuum
     reinit_after_mesh_change();
 
     // Checkpoints (collective): the state of t^n and the particle sources
-    // for the next step travel in the mesh's checkpoint data, written by
-    // Triangulation::save() between prepare_for_checkpoint() and
-    // checkpoint_written(); resume_from_checkpoint() reads them back after
-    // Triangulation::load() and setup().
+    // for the next step travel in the mesh's checkpoint data (p4est's
+    // mesh), written by Triangulation::save() between
+    // prepare_for_checkpoint() and checkpoint_written(), or, on a mesh
+    // built again at the resume (strips), in the cell records 'records'
+    // (io/cell_records.h); resume_from_checkpoint() reads them back after
+    // Triangulation::load() (if any) and setup().
     void
-    prepare_for_checkpoint();
+    prepare_for_checkpoint(const std::string &records);
     void
     checkpoint_written();
     void
-    resume_from_checkpoint();
+    resume_from_checkpoint(const std::string &records);
     template <class Archive>
     void
     serialize(Archive &ar, const unsigned int)
@@ -448,7 +450,7 @@ namespace flotsam::continuum
     double
     displaced_volume(double dt) const;
 
-    const dealii::parallel::distributed::Triangulation<dim, dim> &tria;
+    const dealii::parallel::DistributedTriangulationBase<dim, dim> &tria;
     const dealii::Mapping<dim>                                   &mapping;
     TwoFluidParameters                                            prm;
     // The granular energy equation when Theta is a state of its own (the
@@ -548,6 +550,8 @@ namespace flotsam::continuum
     // The step's share of the drag impulse [N/m^3] (velocity layout).
     Vector particle_drag_force;
 
+    std::pair<std::vector<Vector *>, std::vector<Vector *>>
+    checkpointed_vectors();
     using Transfer =
       dealii::parallel::distributed::SolutionTransfer<dim, Vector, dim>;
     std::unique_ptr<Transfer> transfer_s, transfer_v;

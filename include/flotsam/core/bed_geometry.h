@@ -4,14 +4,22 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/types.h>
 
+#include <mpi.h>
+
 #include <array>
+#include <memory>
 #include <string>
 
-namespace dealii::parallel::distributed
+namespace dealii
 {
   template <int dim, int spacedim>
   class Triangulation;
-}
+  namespace parallel
+  {
+    template <int dim, int spacedim>
+    class DistributedTriangulationBase;
+  }
+} // namespace dealii
 
 namespace flotsam
 {
@@ -20,6 +28,9 @@ namespace flotsam
     constexpr dealii::types::boundary_id wall   = 0;
     constexpr dealii::types::boundary_id inlet  = 1; // bottom: gas inlet
     constexpr dealii::types::boundary_id outlet = 2; // top: pressure outlet
+    // The outer faces of a strip partition's ghost layer: no boundary of
+    // the bed, so no boundary condition may act on them.
+    constexpr dealii::types::boundary_id ghost_layer_edge = 200;
   } // namespace boundary_id
 
   // The bed: a rectangle [0,width]x[0,height] (2D) or a box
@@ -36,6 +47,17 @@ namespace flotsam
     std::string                 mesh_file;
     // Times the cells along the distributor are halved before the run.
     unsigned int                distributor_refinement = 0;
+    // How the mesh is shared among the MPI ranks (doc/running.md, "Two or
+    // more ranks"): p4est's space-filling curve, which follows deal.II's
+    // coarse-cell order and so cuts the bed along its height, or vertical
+    // strips of equal width, each with its share of the bed, the freeboard
+    // and the particles (fixed meshes only).
+    enum class Partition
+    {
+      curve,
+      strips
+    };
+    Partition partition = Partition::curve;
     double                      static_bed_height;
 
     static void
@@ -53,26 +75,32 @@ namespace flotsam
     double
     cell_aspect_ratio(unsigned int dim) const;
 
-    // The coarse mesh only: a checkpoint's mesh is loaded onto it.
+    // The mesh of the partition: with the curve, the coarse mesh only (a
+    // checkpoint's mesh is loaded onto it, or refine_along_distributor()
+    // refines it); with strips, the whole mesh, refined along the
+    // distributor and shared.
+    template <int dim>
+    std::unique_ptr<dealii::parallel::DistributedTriangulationBase<dim, dim>>
+    make_triangulation(MPI_Comm comm) const;
+
+    // The coarse mesh only.
     template <int dim>
     void
-    create_mesh(
-      dealii::parallel::distributed::Triangulation<dim, dim> &tria) const;
+    create_mesh(dealii::Triangulation<dim, dim> &tria) const;
 
     // Halves the cells that touch the distributor 'distributor_refinement'
     // times, each time the bottom-most row only, so the rows above step up
     // by one level each (p4est's 2:1 balance holds).
     template <int dim>
     void
-    refine_along_distributor(
-      dealii::parallel::distributed::Triangulation<dim, dim> &tria) const;
+    refine_along_distributor(dealii::Triangulation<dim, dim> &tria) const;
 
     // How often the cells along the distributor of a mesh are refined (the
     // deepest level of the cells with an inlet face, over all ranks).
     template <int dim>
     static unsigned int
     distributor_level(
-      const dealii::parallel::distributed::Triangulation<dim, dim> &tria);
+      const dealii::parallel::DistributedTriangulationBase<dim, dim> &tria);
   };
 } // namespace flotsam
 

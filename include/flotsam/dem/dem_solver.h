@@ -10,16 +10,17 @@
 #include <array>
 #include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace dealii
 {
   template <int dim, int spacedim>
   class Mapping;
-  namespace parallel::distributed
+  namespace parallel
   {
     template <int dim, int spacedim>
-    class Triangulation;
+    class DistributedTriangulationBase;
   }
   namespace Particles
   {
@@ -108,7 +109,7 @@ namespace flotsam::dem
   class DEMSolver
   {
   public:
-    DEMSolver(const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+    DEMSolver(const dealii::parallel::DistributedTriangulationBase<dim, dim> &tria,
               const dealii::Mapping<dim, dim> &mapping,
               const BedGeometry               &geometry,
               const DEMParameters             &parameters,
@@ -158,18 +159,20 @@ namespace flotsam::dem
     reinit_after_mesh_change();
 
     // Checkpoints (collective). The particles, contact history included,
-    // travel in the mesh's checkpoint data: prepare_for_checkpoint() before
+    // travel in the mesh's checkpoint data (p4est's mesh) or, on a mesh
+    // built again at the resume (strips), in the cell records 'records'
+    // (io/cell_records.h): prepare_for_checkpoint() before
     // Triangulation::save(), resume_from_checkpoint() after
     // Triangulation::load() and after serialize() read the counters. The
     // neighbour lists are rebuilt, and a run that goes on after writing a
     // checkpoint rebuilds them too (continue_after_checkpoint()), so that
     // it continues as a resumed run does.
     void
-    prepare_for_checkpoint();
+    prepare_for_checkpoint(const std::string &records);
     void
     continue_after_checkpoint();
     void
-    resume_from_checkpoint();
+    resume_from_checkpoint(const std::string &records);
     template <class Archive>
     void
     serialize(Archive &ar, const unsigned int)
@@ -297,7 +300,7 @@ namespace flotsam::dem
     void
     kick(double h);
 
-    const dealii::parallel::distributed::Triangulation<dim, dim> &tria;
+    const dealii::parallel::DistributedTriangulationBase<dim, dim> &tria;
     const dealii::Mapping<dim, dim>                              &mapping;
     const BedGeometry                                            &geometry;
     const DEMParameters                                           prm;

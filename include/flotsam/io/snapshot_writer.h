@@ -18,10 +18,10 @@
 
 namespace dealii
 {
-  namespace parallel::distributed
+  namespace parallel
   {
     template <int dim, int spacedim>
-    class Triangulation;
+    class DistributedTriangulationBase;
   }
   namespace Particles
   {
@@ -57,7 +57,7 @@ namespace flotsam::io
                                                  std::array<dealii::Tensor<1, dim>, 3> &)>;
     void
     write(double                                                      time,
-          const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+          const dealii::parallel::DistributedTriangulationBase<dim, dim> &tria,
           const dealii::Particles::ParticleHandler<dim, dim> &particles,
           const FieldHook                                    &add_fields = {},
           const ParticleForceHook                            &fluid_forces = {});
@@ -77,12 +77,12 @@ namespace flotsam::io
   private:
     void
     write_fields(double                                                      time,
-                 const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+                 const dealii::parallel::DistributedTriangulationBase<dim, dim> &tria,
                  const dealii::Particles::ParticleHandler<dim, dim> &particles,
                  const FieldHook                                    &add_fields);
     void
     write_particles(double                                                      time,
-                    const dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+                    const dealii::parallel::DistributedTriangulationBase<dim, dim> &tria,
                     const dealii::Particles::ParticleHandler<dim, dim> &particles,
                     const ParticleForceHook                            &fluid_forces);
 

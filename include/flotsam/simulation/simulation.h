@@ -97,6 +97,9 @@ namespace flotsam
     write_diagnostics();
     void
     write_snapshot();
+    // The mesh of an adaptive run, which only p4est can refine.
+    dealii::parallel::distributed::Triangulation<dim, dim> &
+    p4est_mesh();
     void
     write_checkpoint_if_due(bool run_ends);
     void
@@ -123,7 +126,8 @@ namespace flotsam
     MPI_Comm                                       comm;
     dealii::ConditionalOStream                     pcout;
     dealii::TimerOutput                            timer;
-    dealii::parallel::distributed::Triangulation<dim, dim> tria;
+    std::unique_ptr<dealii::parallel::DistributedTriangulationBase<dim, dim>> mesh;
+    dealii::parallel::DistributedTriangulationBase<dim, dim> &tria; // *mesh
     dealii::MappingQ<dim>                          mapping;
     std::unique_ptr<dem::DEMSolver<dim>>           dem;
     std::unique_ptr<continuum::TwoFluidSolver<dim>> continuum;
