@@ -374,6 +374,10 @@ namespace flotsam::dem
     constexpr unsigned int stride = 1 + 4 + 2 + 2 * dim + nr;
     for (const auto &[rank, buffer] : received)
       ghost_receive_counts.emplace_back(rank, buffer.size() / stride);
+    displacement_with_ghosts =
+      Utilities::MPI::min(static_cast<unsigned int>(ghost_send_list.size() == n_ranks - 1 &&
+                                                    ghost_receive_counts.size() == n_ranks - 1),
+                          tria.get_communicator()) == 1;
     ghost_send_buffers.resize(ghost_send_list.size());
     ghost_receive_buffers.resize(ghost_receive_counts.size());
     for (const auto &[rank, buffer] : received)
@@ -404,11 +408,11 @@ namespace flotsam::dem
   // barrier and its serialisation, which cost a few microseconds a step on
   // every rank (doc/performance.md, "Ghost refresh without discovery").
   template <int dim>
-  void
-  DEMSolver<dim>::update_ghosts()
+  double
+  DEMSolver<dim>::update_ghosts(const double move2)
   {
     if (n_ranks == 1)
-      return;
+      return move2;
     constexpr unsigned int nr       = RotationVector<dim>::dimension;
     constexpr unsigned int per_ghost = 2 * dim + nr;
     const MPI_Comm         comm     = tria.get_communicator();
@@ -420,7 +424,7 @@ namespace flotsam::dem
     for (unsigned int r = 0; r < ghost_receive_counts.size(); ++r)
       {
         auto &buffer = ghost_receive_buffers[r];
-        buffer.resize(ghost_receive_counts[r].second * per_ghost);
+        buffer.resize(ghost_receive_counts[r].second * per_ghost + 1);
         requests.emplace_back();
         const int ierr = MPI_Irecv(buffer.data(), buffer.size(), MPI_DOUBLE,
                                    ghost_receive_counts[r].first, tag, comm, &requests.back());
@@ -433,6 +437,7 @@ namespace flotsam::dem
         buffer.clear();
         for (const unsigned int i : particles)
           pack_motion<dim>(x[i], v[i], omega[i], buffer);
+        buffer.push_back(move2);
         requests.emplace_back();
         const int ierr =
           MPI_Isend(buffer.data(), buffer.size(), MPI_DOUBLE, rank, tag, comm, &requests.back());
@@ -440,10 +445,16 @@ namespace flotsam::dem
       }
     const int ierr = MPI_Waitall(requests.size(), requests.data(), MPI_STATUSES_IGNORE);
     AssertThrowMPI(ierr);
-    unsigned int g = n_local_particles;
+    unsigned int g       = n_local_particles;
+    double       largest = move2;
     for (const auto &buffer : ghost_receive_buffers)
-      for (const double *b = buffer.data(); b < buffer.data() + buffer.size(); ++g)
-        b = unpack_motion<dim>(b, x[g], v[g], omega[g]);
+      {
+        const double *end = buffer.data() + buffer.size() - 1;
+        for (const double *b = buffer.data(); b < end; ++g)
+          b = unpack_motion<dim>(b, x[g], v[g], omega[g]);
+        largest = std::max(largest, *end);
+      }
+    return largest;
   }
 
   template void DEMSolver<2>::handle_particles_outside_domain();
@@ -457,7 +468,7 @@ namespace flotsam::dem
   template void DEMSolver<2>::sort_into_cells();
   template void DEMSolver<2>::reinit_after_mesh_change();
   template void DEMSolver<2>::exchange_ghosts();
-  template void DEMSolver<2>::update_ghosts();
+  template double DEMSolver<2>::update_ghosts(double);
   template void DEMSolver<3>::handle_particles_outside_domain();
   template void DEMSolver<3>::synchronize_handler();
   template void DEMSolver<3>::load_arrays_from_handler();
@@ -469,5 +480,5 @@ namespace flotsam::dem
   template void DEMSolver<3>::sort_into_cells();
   template void DEMSolver<3>::reinit_after_mesh_change();
   template void DEMSolver<3>::exchange_ghosts();
-  template void DEMSolver<3>::update_ghosts();
+  template double DEMSolver<3>::update_ghosts(double);
 } // namespace flotsam::dem

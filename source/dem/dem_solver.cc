@@ -530,12 +530,25 @@ namespace flotsam::dem
         x[i] += h * v[i];
         max_move2 = std::max(max_move2, (x[i] - x_at_build[i]).norm_square());
       }
-    if (n_ranks > 1)
-      max_move2 = Utilities::MPI::max(max_move2, tria.get_communicator());
-    if (4. * max_move2 > skin * skin)
-      rebuild_neighbour_lists();
+    // The lists hold while no particle has moved half the skin since they
+    // were built; the rebuild is collective, so all ranks decide on the
+    // largest move of any.
+    if (displacement_with_ghosts)
+      {
+        // The refresh is wasted when a rebuild follows: one step in hundreds.
+        max_move2 = update_ghosts(max_move2);
+        if (4. * max_move2 > skin * skin)
+          rebuild_neighbour_lists();
+      }
     else
-      update_ghosts();
+      {
+        if (n_ranks > 1)
+          max_move2 = Utilities::MPI::max(max_move2, tria.get_communicator());
+        if (4. * max_move2 > skin * skin)
+          rebuild_neighbour_lists();
+        else
+          update_ghosts(max_move2);
+      }
     compute_forces(h);
     kick(h);
     ++step_count;

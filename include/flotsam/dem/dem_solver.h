@@ -289,8 +289,11 @@ namespace flotsam::dem
     load_arrays_from_handler();
     void
     exchange_ghosts();
-    void
-    update_ghosts();
+    // Refreshes the ghosts and returns the largest of 'move2' and the
+    // values that the ranks sending ghosts passed with them (their own
+    // 'move2').
+    double
+    update_ghosts(double move2);
     void
     step(double h);
     void
@@ -364,6 +367,12 @@ namespace flotsam::dem
     // kept so that a step allocates nothing.
     std::vector<std::pair<unsigned int, unsigned int>> ghost_receive_counts;
     std::vector<std::vector<double>>                   ghost_send_buffers, ghost_receive_buffers;
+    // Whether every rank sends ghosts to every other and receives some from
+    // each (two ranks with particles on both sides of the cut): then the
+    // largest displacement since the rebuild travels with the refresh, and
+    // a step needs no reduction of its own (decided at each rebuild, the
+    // same on all ranks).
+    bool displacement_with_ghosts = false;
   };
 } // namespace flotsam::dem
 
